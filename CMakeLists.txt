@@ -1,0 +1,85 @@
+cmake_minimum_required(VERSION 3.25)
+project(sca VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Reactive self-collision avoidance (Dietrich et al., ICRA 2011): reference, optimized, backends")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(SCA_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(SCA_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(SCA_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+include(GNUInstallDirs)
+
+# Dependencies: all from Debian 12's packages (scripts/install-deps.sh installs them).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(tinyxml2 REQUIRED)
+find_package(fcl 0.7 REQUIRED)
+find_package(ccd REQUIRED)
+find_package(Simbody 3.7 REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wno-psabi)
+if(SCA_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# One shared library, libsca, made of one object library per directory so that each
+# directory keeps its own dependencies and flags (the Simbody one is built without NDEBUG,
+# see backends/simbody/CMakeLists.txt). Public headers need only Eigen.
+add_library(sca SHARED)
+add_library(sca::sca ALIAS sca)
+set_target_properties(sca PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_include_directories(sca PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(sca PUBLIC Eigen3::Eigen)
+
+# sca_add_part(NAME SOURCES... [DEPS ...]): an object library folded into libsca.
+function(sca_add_part name)
+  cmake_parse_arguments(P "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(${name} OBJECT ${P_SOURCES})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE Eigen3::Eigen ${P_DEPS})
+  target_sources(sca PRIVATE $<TARGET_OBJECTS:${name}>)
+  if(P_DEPS)
+    target_link_libraries(sca PRIVATE ${P_DEPS})
+  endif()
+endfunction()
+
+add_subdirectory(src)
+add_subdirectory(reference)
+add_subdirectory(optimized)
+add_subdirectory(backends)
+add_subdirectory(tools)
+
+if(SCA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SCA_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+# Install and export: find_package(sca CONFIG REQUIRED); target_link_libraries(app sca::sca)
+include(CMakePackageConfigHelpers)
+install(TARGETS sca EXPORT scaTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/sca DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT scaTargets NAMESPACE sca:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sca)
+configure_package_config_file(cmake/scaConfig.cmake.in ${PROJECT_BINARY_DIR}/scaConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sca)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/scaConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/scaConfig.cmake ${PROJECT_BINARY_DIR}/scaConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sca)
+install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/sca/models)

@@ -1,0 +1,3 @@
+add_subdirectory(fcl)
+add_subdirectory(ccd)
+add_subdirectory(simbody)

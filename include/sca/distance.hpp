@@ -1,0 +1,79 @@
+#pragma once
+/// @file
+/// The distance half of the cycle (steps 2-5 of DESIGN.md, paper Section III) behind one
+/// interface. Backends are chosen by name at run time; see README.md for what each handles.
+
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "sca/model.hpp"
+
+namespace sca {
+
+enum class DistanceStatus : std::uint8_t {
+  kSeparated,    ///< cores apart: d' > 0, exact to the backend's tolerance
+  kPenetrating,  ///< cores intersect (d' = 0): distance = -depth - r_a - r_b
+  kNotConverged, ///< iteration bound hit; distance is a lower bound (safe side)
+};
+std::string_view toString(DistanceStatus status);
+
+/// Distance and witness points of one checked pair, in the world frame.
+struct PairDistance {
+  double distance = 0.0;  ///< signed d_ij (3): d' - r_a - r_b; negative when the volumes overlap [m]
+  Eigen::Vector3d p_W_a = Eigen::Vector3d::Zero();  ///< x_i^w on volume a (4)
+  Eigen::Vector3d p_W_b = Eigen::Vector3d::Zero();  ///< x_j^w on volume b (5)
+  /// Unit direction e from a towards b (21): (x'_b - x'_a)/d' when separated; the direction in
+  /// which b must move to separate when penetrating. Always unit length and finite.
+  Eigen::Vector3d e_W = Eigen::Vector3d::UnitX();
+  DistanceStatus status = DistanceStatus::kSeparated;
+};
+
+/// One of the n_p closest pairs with its contact points in both links' frames (6)-(9).
+struct ContactPair {
+  PairIndex pair = kNoIndex;  ///< index into Model::checked_pairs
+  VolumeIndex volume_a = kNoIndex, volume_b = kNoIndex;
+  LinkIndex link_a = kNoIndex, link_b = kNoIndex;
+  PairDistance world;
+  Eigen::Vector3d p_La_a = Eigen::Vector3d::Zero();  ///< x_i^i (6)
+  Eigen::Vector3d p_La_b = Eigen::Vector3d::Zero();  ///< x_j^i (7)
+  Eigen::Vector3d p_Lb_a = Eigen::Vector3d::Zero();  ///< x_i^j (8)
+  Eigen::Vector3d p_Lb_b = Eigen::Vector3d::Zero();  ///< x_j^j (9)
+};
+
+class DistanceBackend {
+ public:
+  virtual ~DistanceBackend() = default;
+  virtual std::string_view name() const = 0;
+  /// True when computeDistances never allocates (a test holds each backend to its word).
+  virtual bool allocationFree() const = 0;
+  /// Distances and witness points of every checked pair of the model the backend was made for,
+  /// at the given link poses.  (2)-(5)
+  /// @pre X_WL.size() == links, out.size() == model.checked_pairs.size(). Never throws.
+  virtual void computeDistances(std::span<const Eigen::Isometry3d> X_WL,
+                                std::span<PairDistance> out) = 0;
+};
+
+struct BackendInfo {
+  std::string name;
+  std::string description;
+};
+
+/// Create a distance backend for `model` by name ("reference", "fcl-libccd", ...).
+/// @throws std::invalid_argument for an unknown name or a model the backend cannot represent.
+std::unique_ptr<DistanceBackend> makeDistanceBackend(std::string_view name, const Model& model);
+std::vector<BackendInfo> distanceBackends();
+
+/// Steps 4-5 (III.A, (6)-(9)): the n_p pairs of smallest distance, ascending (ties by pair
+/// index), with their contact points in both link frames. Allocation-free.
+/// @return the number written, min(n_p, all.size(), out.size()).
+std::size_t selectClosestPairs(const Model& model, std::span<const PairDistance> all,
+                               std::span<const Eigen::Isometry3d> X_WL, std::size_t n_p,
+                               std::span<ContactPair> out);
+
+}  // namespace sca

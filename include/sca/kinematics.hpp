@@ -1,0 +1,23 @@
+#pragma once
+/// @file
+/// Forward kinematics (2): the pose of every link frame in the world, and volumes' generating
+/// points in the world. Reference implementation, shared by tools and tests.
+
+#include <span>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "sca/model.hpp"
+
+namespace sca {
+
+/// X_WL[k] = pose of link k in the world for configuration q (depth-first single pass).
+/// @pre q.size() == model.dof(), X_WL.size() == model.kinematics.links.size().
+void computeLinkPoses(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q,
+                      std::span<Eigen::Isometry3d> X_WL);
+
+/// Motion of a joint: the pose of the child link frame in the joint frame for joint value q.
+Eigen::Isometry3d jointMotion(const Joint& joint, double q);
+
+}  // namespace sca

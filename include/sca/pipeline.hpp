@@ -1,0 +1,111 @@
+#pragma once
+/// @file
+/// One whole control cycle (steps 1-12 of DESIGN.md): distances, fields, damping, admittance,
+/// commanded torques and the emergency logic, behind one interface so that a controller can pick
+/// the implementation ("reference", "optimized") and the backends by name.
+///
+/// Contract of step(): never throws, never allocates after construction, never writes a
+/// non-finite number. A non-finite or mis-sized input, or a numerical failure, engages the
+/// brakes with a reason (CycleMode::kBrakesEngaged); brakes stay latched until reset().
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sca/distance.hpp"
+#include "sca/model.hpp"
+
+namespace sca {
+
+enum class CycleMode : std::uint8_t {
+  kNormal,         ///< fields (15) and damping (28) only
+  kMaxForce,       ///< at least one pair gets F_max (reconstructed (37), case 3)
+  kBrakesEngaged,  ///< emergency stop: commanded torques are gravity compensation only
+};
+
+/// Why the brakes are engaged (kNone otherwise).
+enum class StopReason : std::uint8_t {
+  kNone,
+  kGeometricDistance,   ///< a pair reached d <= d_geom ((37), case 1)
+  kOvershootDistance,   ///< an approaching pair reached d <= d_os ((37), case 2)
+  kNonFiniteInput,      ///< q, q_dot or q_r held NaN or infinity
+  kSizeMismatch,        ///< an input vector had the wrong length
+  kNumericalFailure,    ///< e.g. M(q) not positive definite, a non-finite intermediate
+  kLatched,             ///< engaged in an earlier cycle, waiting for reset()
+};
+
+/// Per-pair action of the reconstructed emergency logic (37) (DESIGN.md).
+enum class PairAction : std::uint8_t {
+  kOutside,        ///< d > d_start: no field
+  kField,          ///< normal field (15) with damping (28)
+  kMaxForce,       ///< approaching with d <= d_ke: apply F_max (37.3)
+  kBrakeOvershoot, ///< approaching with d <= d_os (37.2)
+  kBrakeGeometric, ///< d <= d_geom (37.1)
+};
+
+std::string_view toString(CycleMode mode);
+std::string_view toString(StopReason reason);
+std::string_view toString(PairAction action);
+
+struct CycleInput {
+  Eigen::VectorXd q;    ///< measured joint positions, model.dof()
+  Eigen::VectorXd qd;   ///< measured joint velocities, model.dof()
+  /// Reference positions q_r of the position-controlled joints (31), model.dofPosition() entries
+  /// in the order of Model::positionDofs(). Empty: hold the q of the first cycle.
+  Eigen::VectorXd q_r;
+};
+
+struct PairReport {
+  VolumeIndex volume_a = kNoIndex, volume_b = kNoIndex;
+  double distance = 0.0;          ///< d_ij [m]
+  double force = 0.0;             ///< repulsive force applied, F_rep (15) or F_max [N]
+  double damping = 0.0;           ///< relative-mode damping coefficient of D* (28) [N s/m]
+  double reflected_mass_a = 0.0;  ///< M_d,i (25) [kg]
+  double reflected_mass_b = 0.0;  ///< M_d,j [kg]
+  double d_dot_a = 0.0, d_dot_b = 0.0;  ///< contact-point speeds along e (23) [m/s]
+  double e_pair = 0.0;            ///< kinetic energy in the approach (33) [J]
+  double d_ke = 0.0;              ///< kinetic-energy distance (36) [m]
+  double d_os = 0.0;              ///< overshoot distance (IV.G.2) [m]
+  PairAction action = PairAction::kOutside;
+};
+
+struct CycleOutput {
+  CycleMode mode = CycleMode::kNormal;
+  StopReason reason = StopReason::kNone;
+  Eigen::VectorXd tau_coll;  ///< collision-avoidance torques (29), model.dof()
+  /// Commanded torques (32) for all model.dof() joints: tau_tc + g on torque-controlled joints,
+  /// 0 on position-controlled ones. With brakes engaged: g only.
+  Eigen::VectorXd tau_cmd;
+  Eigen::VectorXd q_d;       ///< admittance output (31) for the position-controlled joints
+  std::vector<PairReport> pairs;  ///< capacity n_p; the first n_pairs are valid, ascending d
+  std::size_t n_pairs = 0;
+  std::vector<ContactPair> contacts;  ///< the same n_pairs pairs' geometry
+};
+
+struct PipelineOptions {
+  std::string implementation = "reference";   ///< "reference" or "optimized"
+  std::string distance_backend = "reference";
+  std::string dynamics_backend = "reference";
+};
+
+class Pipeline {
+ public:
+  virtual ~Pipeline() = default;
+  virtual std::string_view name() const = 0;
+  /// Output buffers sized for the model (call once, outside the loop).
+  virtual CycleOutput makeOutput() const = 0;
+  /// Run one cycle. See the file comment for the contract.
+  virtual CycleMode step(const CycleInput& in, CycleOutput& out) = 0;
+  /// Release latched brakes and the admittance state (next step starts afresh).
+  virtual void reset() = 0;
+};
+
+/// @throws std::invalid_argument for unknown names or a backend that cannot handle the model.
+std::unique_ptr<Pipeline> makePipeline(const Model& model, const PipelineOptions& options = {});
+std::vector<BackendInfo> pipelineImplementations();
+
+}  // namespace sca
