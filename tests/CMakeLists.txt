@@ -2,7 +2,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 file(GLOB SCA_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
-add_library(sca_test_support STATIC ${SCA_TEST_SUPPORT})
+add_library(sca_test_support OBJECT ${SCA_TEST_SUPPORT})
 target_include_directories(sca_test_support PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sca_test_support PUBLIC sca GTest::gtest)
 target_compile_definitions(sca_test_support PUBLIC

@@ -1,0 +1,27 @@
+// Reference forward kinematics (2): one depth-first pass over the tree.
+#include "sca/kinematics.hpp"
+
+namespace sca {
+
+Eigen::Isometry3d jointMotion(const Joint& joint, double q) {
+  Eigen::Isometry3d X_JL = Eigen::Isometry3d::Identity();
+  switch (joint.type) {
+    case JointType::kRevolute: X_JL.linear() = Eigen::AngleAxisd(q, joint.axis_J).toRotationMatrix(); break;
+    case JointType::kPrismatic: X_JL.translation() = q * joint.axis_J; break;
+    case JointType::kFixed: break;
+  }
+  return X_JL;
+}
+
+void computeLinkPoses(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q,
+                      std::span<Eigen::Isometry3d> X_WL) {
+  const Kinematics& k = model.kinematics;
+  X_WL[0].setIdentity();
+  // Depth-first order: the parent link's pose is always computed before its child's.
+  for (const Joint& joint : k.joints) {
+    const double q_j = joint.q_index == kNoIndex ? 0.0 : q[joint.q_index];
+    X_WL[joint.child_link] = X_WL[joint.parent_link] * joint.X_PJ * jointMotion(joint, q_j);
+  }
+}
+
+}  // namespace sca

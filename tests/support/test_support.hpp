@@ -1,0 +1,61 @@
+#pragma once
+// Shared helpers of the test suites: paths, a small model builder, an allocation counter.
+
+#include <cstdint>
+#include <filesystem>
+#include <random>
+#include <string>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "sca/model.hpp"
+
+namespace sca::test {
+
+/// The repository's models/ directory.
+inline std::filesystem::path modelsDir() { return std::filesystem::path(SCA_SOURCE_DIR) / "models"; }
+/// A scratch directory for one test (created, emptied).
+std::filesystem::path scratchDir(const std::string& name);
+
+/// Builds a Model by hand, link by link, in depth-first order (each new link hangs on an earlier
+/// one). finish() validates it with finalizeModel.
+class ModelBuilder {
+ public:
+  explicit ModelBuilder(std::string name = "test");
+  /// Adds link `name` below `parent` through a joint; returns the new link's index.
+  LinkIndex addLink(const std::string& name, LinkIndex parent, JointType type,
+                    const Eigen::Isometry3d& X_PJ, const Eigen::Vector3d& axis_J = Eigen::Vector3d::UnitZ(),
+                    const Inertia& inertia = {}, ControlMode mode = ControlMode::kTorque);
+  VolumeIndex addVolume(const std::string& name, LinkIndex link, double radius,
+                        std::vector<Eigen::Vector3d> p_L);
+  void exclude(VolumeIndex a, VolumeIndex b, const std::string& reason);
+  Model& model() { return model_; }
+  Model finish();
+
+ private:
+  Model model_;
+};
+
+/// A point-mass-like inertia: mass m at p_L_com with a small solid-sphere inertia of radius r.
+Inertia sphereInertia(double m, const Eigen::Vector3d& p_L_com, double r = 0.05);
+
+/// A random inertia with positive mass and a physically valid rotational inertia.
+Inertia randomInertia(std::mt19937& rng);
+
+/// Uniform configuration within the joint limits (limits clamped to [-pi, pi] / [-1, 1] m when
+/// unlimited).
+Eigen::VectorXd randomConfiguration(const Model& model, std::mt19937& rng);
+
+/// Counts operator new calls on this thread while alive (global replacement in the test binary).
+class AllocationCounter {
+ public:
+  AllocationCounter();
+  ~AllocationCounter();
+  std::int64_t count() const;
+
+ private:
+  std::int64_t start_;
+};
+
+}  // namespace sca::test
