@@ -1,0 +1,72 @@
+// SRDF (MoveIt's convention): <disable_collisions link1 link2 reason/> -> excluded volume pairs;
+// <group_state name group><joint name value/></group_state> -> named configurations.
+// Other elements (group, end_effector, virtual_joint, passive_joint) are not used by sca.
+#include <cmath>
+
+#include <tinyxml2.h>
+
+#include "sca/errors.hpp"
+#include "src/loaders.hpp"
+
+namespace sca::detail {
+
+void readSrdf(const std::filesystem::path& file, Model& model) {
+  const std::string f = file.string();
+  tinyxml2::XMLDocument doc;
+  const tinyxml2::XMLError err = doc.LoadFile(file.c_str());
+  if (err == tinyxml2::XML_ERROR_FILE_NOT_FOUND || err == tinyxml2::XML_ERROR_FILE_COULD_NOT_BE_OPENED)
+    throw ModelError(f + ": cannot open the SRDF file");
+  if (err != tinyxml2::XML_SUCCESS)
+    throw ModelError(f + ":" + std::to_string(doc.ErrorLineNum()) + ": malformed XML: " + doc.ErrorStr());
+  const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
+  if (!robot) throw ModelError(f + ": no <robot> element (is this an SRDF file?)");
+  auto at = [&](const tinyxml2::XMLElement* e) { return f + ":" + std::to_string(e->GetLineNum()) + ": "; };
+  auto attribute = [&](const tinyxml2::XMLElement* e, const char* name) -> std::string {
+    const char* v = e->Attribute(name);
+    if (!v) throw ModelError(at(e) + "<" + e->Name() + "> needs the attribute '" + name + "'");
+    return v;
+  };
+
+  for (auto* e = robot->FirstChildElement("disable_collisions"); e; e = e->NextSiblingElement("disable_collisions")) {
+    const std::string l1 = attribute(e, "link1"), l2 = attribute(e, "link2");
+    const char* reason = e->Attribute("reason");
+    const auto a = model.findLink(l1), b = model.findLink(l2);
+    if (!a) throw ModelError(at(e) + "disable_collisions: unknown link '" + l1 + "' (not in the URDF)");
+    if (!b) throw ModelError(at(e) + "disable_collisions: unknown link '" + l2 + "' (not in the URDF)");
+    for (VolumeIndex i = 0; i < static_cast<VolumeIndex>(model.volumes.size()); ++i) {
+      for (VolumeIndex j = 0; j < static_cast<VolumeIndex>(model.volumes.size()); ++j) {
+        if (i != j && model.volumes[i].link == *a && model.volumes[j].link == *b)
+          model.excluded_pairs.push_back({std::min(i, j), std::max(i, j), reason ? reason : "SRDF"});
+      }
+    }
+  }
+
+  for (auto* e = robot->FirstChildElement("group_state"); e; e = e->NextSiblingElement("group_state")) {
+    NamedConfiguration c;
+    c.name = attribute(e, "name");
+    c.q = Eigen::VectorXd::Zero(model.dof());
+    for (auto* j = e->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+      const std::string name = attribute(j, "name");
+      const auto ji = model.findJoint(name);
+      if (!ji) throw ModelError(at(j) + "group_state '" + c.name + "': unknown joint '" + name + "' (not in the URDF)");
+      const Joint& joint = model.kinematics.joints[*ji];
+      if (joint.type == JointType::kFixed) continue;  // MoveIt lists fixed joints in some files
+      double value = 0.0;
+      if (j->QueryDoubleAttribute("value", &value) != tinyxml2::XML_SUCCESS)
+        throw ModelError(at(j) + "group_state '" + c.name + "': joint '" + name + "' needs a numeric value");
+      if (!std::isfinite(value))
+        throw ModelError(at(j) + "group_state '" + c.name + "': joint '" + name + "' value is not finite");
+      c.q[joint.q_index] = value;
+    }
+    if (const NamedConfiguration* existing = model.findConfiguration(c.name)) {
+      // The same state name for several groups (MoveIt style): merge the joints.
+      auto& target = model.configurations[static_cast<std::size_t>(existing - model.configurations.data())];
+      for (Eigen::Index i = 0; i < c.q.size(); ++i)
+        if (c.q[i] != 0.0) target.q[i] = c.q[i];
+    } else {
+      model.configurations.push_back(c);
+    }
+  }
+}
+
+}  // namespace sca::detail

@@ -1,0 +1,123 @@
+// URDF collision geometry -> swept-sphere volumes (README.md, "Model format"):
+// sphere -> 1 point; cylinder -> capsule of the same radius and length (2 points, a superset);
+// box -> its 8 corners with a 1 mm radius (a superset); a cylinder whose two end caps carry
+// spheres of its radius is one capsule and becomes one volume (exact when the sphere centres are
+// the cylinder's end points; when they are off by delta <= 1 mm, as with rpy="1.57 0 0" for pi/2,
+// the capsule runs between the sphere centres with radius r + delta, a superset of all three);
+// a mesh is an error unless the SSV file covers the link.
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "sca/errors.hpp"
+#include "src/loaders.hpp"
+
+namespace sca::detail {
+namespace {
+
+constexpr double kBoxRadius = 1e-3;     // [m] radius given to box corners (a volume needs r > 0)
+constexpr double kMergeDistance = 1e-3;  // [m] largest sphere-centre offset from a cylinder end to merge
+constexpr double kRadiusTolerance = 1e-9; // [m] radius difference to merge
+
+bool covers(const std::vector<std::string>& covered, const std::string& link) {
+  return std::find(covered.begin(), covered.end(), link) != covered.end();
+}
+
+std::string describe(const std::filesystem::path& urdf, const UrdfCollision& c) {
+  return urdf.string() + ":" + (c.line > 0 ? std::to_string(c.line) : std::string("?")) + ": link '" + c.link + "'";
+}
+
+}  // namespace
+
+void addUrdfVolumes(const std::filesystem::path& urdf_file, const std::vector<UrdfCollision>& collisions,
+                    const std::vector<std::string>& covered, Model& model) {
+  // Group per link, in link order.
+  for (const Link& link : model.kinematics.links) {
+    if (covers(covered, link.name)) continue;
+    std::vector<const UrdfCollision*> mine;
+    for (const auto& c : collisions)
+      if (c.link == link.name) mine.push_back(&c);
+    if (mine.empty()) continue;
+    const LinkIndex link_index = *model.findLink(link.name);
+
+    // First pass: spheres of a cylinder's radius centred on its two end points make the
+    // cylinder exactly a capsule; mark them as merged into it.
+    std::vector<int> merged_into(mine.size(), -1);  // index of the cylinder
+    auto cylinderEnds = [](const UrdfCollision& c) {
+      const double len = c.size.y();
+      return std::array<Eigen::Vector3d, 2>{c.X_LG * Eigen::Vector3d(0, 0, -0.5 * len),
+                                            c.X_LG * Eigen::Vector3d(0, 0, 0.5 * len)};
+    };
+    for (std::size_t i = 0; i < mine.size(); ++i) {
+      if (mine[i]->shape != UrdfCollision::Shape::kCylinder || !mine[i]->size.allFinite()) continue;
+      for (const Eigen::Vector3d& end : cylinderEnds(*mine[i])) {
+        for (std::size_t j = 0; j < mine.size(); ++j) {
+          const UrdfCollision& s = *mine[j];
+          if (s.shape != UrdfCollision::Shape::kSphere || merged_into[j] >= 0 || !s.X_LG.matrix().allFinite()) continue;
+          if (std::abs(s.size.x() - mine[i]->size.x()) <= kRadiusTolerance &&
+              (s.X_LG.translation() - end).norm() <= kMergeDistance) {
+            merged_into[j] = static_cast<int>(i);
+            break;
+          }
+        }
+      }
+    }
+
+    std::vector<CollisionVolume> volumes;
+    for (std::size_t i = 0; i < mine.size(); ++i) {
+      if (merged_into[i] >= 0) continue;
+      const UrdfCollision& c = *mine[i];
+      const std::string where = describe(urdf_file, c);
+      CollisionVolume v;
+      v.link = link_index;
+      v.source = "urdf:" + std::to_string(c.line);
+      const Eigen::Isometry3d& X = c.X_LG;
+      if (!X.matrix().allFinite() || !c.size.allFinite())
+        throw ModelError(where + ": collision geometry has a non-finite number");
+      switch (c.shape) {
+        case UrdfCollision::Shape::kMesh:
+          throw ModelError(where + ": mesh collision geometry '" + c.mesh_file +
+                           "' cannot be converted; give the link a volume in the SSV file (or list it under "
+                           "ignore_urdf_collision)");
+        case UrdfCollision::Shape::kSphere:
+          if (!(c.size.x() > 0.0)) throw ModelError(where + ": sphere radius must be > 0");
+          v.radius = c.size.x();
+          v.p_L = {X.translation()};
+          break;
+        case UrdfCollision::Shape::kCylinder: {
+          if (!(c.size.x() > 0.0) || !(c.size.y() >= 0.0))
+            throw ModelError(where + ": cylinder needs radius > 0 and length >= 0");
+          v.radius = c.size.x();
+          const auto ends = cylinderEnds(c);
+          v.p_L = {ends[0], ends[1]};
+          for (int e = 0; e < 2; ++e) {
+            for (std::size_t j = 0; j < mine.size(); ++j) {
+              const Eigen::Vector3d centre = mine[j]->X_LG.translation();
+              if (merged_into[j] != static_cast<int>(i) || (centre - ends[e]).norm() > kMergeDistance) continue;
+              v.radius = std::max(v.radius, c.size.x() + (centre - ends[e]).norm());  // superset of the cylinder
+              v.p_L[e] = centre;
+              v.source += "+sphere:" + std::to_string(mine[j]->line);
+              break;
+            }
+          }
+          break;
+        }
+        case UrdfCollision::Shape::kBox: {
+          if (!(c.size.minCoeff() > 0.0)) throw ModelError(where + ": box dimensions must be > 0");
+          v.radius = kBoxRadius;
+          const Eigen::Vector3d h = 0.5 * c.size;
+          for (int k = 0; k < 8; ++k)
+            v.p_L.push_back(X * Eigen::Vector3d((k & 1) ? h.x() : -h.x(), (k & 2) ? h.y() : -h.y(), (k & 4) ? h.z() : -h.z()));
+          break;
+        }
+      }
+      volumes.push_back(v);
+    }
+    for (std::size_t k = 0; k < volumes.size(); ++k) {
+      volumes[k].name = volumes.size() == 1 ? link.name : link.name + "_" + std::to_string(k);
+      model.volumes.push_back(volumes[k]);
+    }
+  }
+}
+
+}  // namespace sca::detail

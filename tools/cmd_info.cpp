@@ -1,0 +1,76 @@
+// sca info MODEL [--json]: what a model holds.
+#include <iomanip>
+#include <map>
+
+#include "sca/model_io.hpp"
+#include "tools/cli.hpp"
+
+namespace sca::cli {
+namespace {
+
+int runInfo(const ParsedArgs& args, std::ostream& out) {
+  const Model model = loadModel(args.positional[0]);
+  std::map<std::string, int> by_reason;
+  for (const auto& e : model.excluded_pairs) ++by_reason[e.reason];
+  if (args.has("json")) {
+    JsonWriter j(out);
+    j.beginObject();
+    j.field("name", model.name);
+    j.field("dof", model.dof()).field("dof_torque", model.dofTorque()).field("dof_position", model.dofPosition());
+    j.key("joints").beginArray();
+    for (std::int32_t i = 0; i < model.dof(); ++i) {
+      const Joint& joint = model.kinematics.joints[model.kinematics.joint_of_dof[i]];
+      j.beginObject().field("name", joint.name).field("index", i).field("type", toString(joint.type))
+          .field("mode", toString(joint.mode)).field("lower", joint.lower).field("upper", joint.upper);
+      if (joint.mimics) j.field("mimics", *joint.mimics);
+      j.endObject();
+    }
+    j.endArray();
+    j.field("links", model.kinematics.links.size());
+    j.field("volumes", model.volumes.size()).field("points", model.pointCount());
+    j.field("checked_pairs", model.checked_pairs.size());
+    j.key("excluded_pairs").beginObject().field("total", model.excluded_pairs.size());
+    j.key("by_reason").beginObject();
+    for (const auto& [reason, n] : by_reason) j.field(reason, n);
+    j.endObject().endObject();
+    j.field("mass_kg", model.totalMass());
+    j.key("configurations").beginArray();
+    for (const auto& c : model.configurations) j.value(c.name);
+    j.endArray();
+    j.key("files").beginObject().field("urdf", model.sources.urdf.string())
+        .field("srdf", model.sources.srdf.string()).field("ssv", model.sources.ssv.string()).endObject();
+    j.endObject();
+    out << "\n";
+    return 0;
+  }
+  out << "model        " << model.name << "  (" << model.sources.urdf.string() << ")\n";
+  out << "dof          " << model.dof() << "  (torque " << model.dofTorque() << ", position " << model.dofPosition() << ")\n";
+  out << "links        " << model.kinematics.links.size() << ", mass " << std::fixed << std::setprecision(3)
+      << model.totalMass() << " kg\n";
+  out << "volumes      " << model.volumes.size() << " with " << model.pointCount() << " generating points\n";
+  out << "pairs        " << model.checked_pairs.size() << " checked, " << model.excluded_pairs.size() << " excluded\n";
+  for (const auto& [reason, n] : by_reason) out << "               " << std::setw(5) << n << "  " << reason << "\n";
+  out << "configs     ";
+  for (const auto& c : model.configurations) out << " " << c.name;
+  out << "\njoints (q order):\n";
+  for (std::int32_t i = 0; i < model.dof(); ++i) {
+    const Joint& joint = model.kinematics.joints[model.kinematics.joint_of_dof[i]];
+    out << "  " << std::setw(3) << i << "  " << std::left << std::setw(28) << joint.name << std::setw(10)
+        << toString(joint.type) << toString(joint.mode) << std::right << (joint.mimics ? "  (mimics " + *joint.mimics + ", treated as independent)" : "") << "\n";
+  }
+  return 0;
+}
+
+const Registrar kInfo{Command{
+    "info",
+    "what a model holds: DoF by control mode, joints in q order, volumes, pairs, mass",
+    {"MODEL"},
+    {{"json", "", "machine-readable output"}},
+    "MODEL is a model directory (holding <name>.urdf, optionally <name>.srdf and <name>.ssv.yaml)\n"
+    "or a .urdf file whose siblings are found the same way.\n"
+    "JSON keys: name, dof, dof_torque, dof_position, joints, links, volumes, points, checked_pairs,\n"
+    "excluded_pairs {total, by_reason}, mass_kg, configurations, files.",
+    runInfo}};
+
+}  // namespace
+}  // namespace sca::cli
