@@ -15,3 +15,15 @@ foreach(test_source ${SCA_TESTS})
   target_link_libraries(${test_name} PRIVATE sca_test_support GTest::gtest_main)
   gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endforeach()
+
+# The command-line program: exit codes and messages (tests/cli_test.cpp runs the binary).
+if(TARGET cli_test)
+  add_dependencies(cli_test sca_cli)
+  target_compile_definitions(cli_test PRIVATE SCA_CLI="$<TARGET_FILE:sca_cli>")
+endif()
+
+# A separate project builds against the installed package.
+add_test(NAME consumer_project
+         COMMAND ${CMAKE_COMMAND} -DSCA_BINARY_DIR=${PROJECT_BINARY_DIR} -DSCA_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(consumer_project PROPERTIES LABELS integration TIMEOUT 300)

@@ -1,0 +1,37 @@
+# The README's two commands:
+#   make bench   install missing dependencies, build Release, run the main benchmark on the
+#                bundled Justin-like model and print its table
+#   make test    install missing dependencies, build, run every test with ctest
+# Other targets: deps, build, asan (tests under AddressSanitizer + UBSan), install, clean.
+
+JOBS ?= $(shell nproc)
+BUILD_DIR ?= build/release
+PREFIX ?= $(CURDIR)/install
+
+.PHONY: all deps build test bench asan install clean
+
+all: build
+
+deps:
+	bash scripts/install-deps.sh
+
+build: deps
+	cmake --preset release
+	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+test: build
+	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS) --timeout 600
+
+bench: build
+	bash scripts/run-bench.sh $(BUILD_DIR)
+
+asan: deps
+	cmake --preset asan
+	cmake --build build/asan -j $(JOBS)
+	ctest --test-dir build/asan --output-on-failure -j $(JOBS) --timeout 1200
+
+install: build
+	cmake --install $(BUILD_DIR) --prefix $(PREFIX)
+
+clean:
+	rm -rf build install

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Install what sca needs from Debian 12's packages, only what is missing (idempotent).
+# Runs as root (CI, fresh machines) or through sudo when available.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config
+  libeigen3-dev            # Eigen 3.4: all math
+  liburdfdom-dev           # URDF parsing
+  libconsole-bridge-dev    # urdfdom's logging (captured for error messages)
+  libtinyxml2-dev          # SRDF parsing, URDF line numbers
+  libyaml-cpp-dev          # SSV files
+  libfcl-dev libccd-dev    # distance backends
+  libsimbody-dev           # dynamics backend
+  libgtest-dev             # tests
+  libbenchmark-dev         # benchmarks
+  python3                  # bench table script
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,79 @@
+// The `sca` program as a user meets it: exit status 0 / 1 / 2, one-line errors, JSON keys.
+#include <algorithm>
+#include <array>
+#include <vector>
+#include <cstdio>
+#include <string>
+#include <sys/wait.h>
+
+#include <gtest/gtest.h>
+
+#include "support/test_support.hpp"
+
+namespace {
+
+struct CliRun {
+  int status = -1;
+  std::string out;  // stdout and stderr together
+};
+
+CliRun run(const std::string& args) {
+  CliRun r;
+  const std::string cmd = std::string(SCA_CLI) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf{};
+  while (const std::size_t n = fread(buf.data(), 1, buf.size(), pipe)) r.out.append(buf.data(), n);
+  const int raw = pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return r;
+}
+
+std::string model(const std::string& name) { return (sca::test::modelsDir() / name).string(); }
+
+TEST(Cli, HelpOnEverySubcommand) {
+  const CliRun top = run("--help");
+  EXPECT_EQ(top.status, 0);
+  for (const std::string cmd : {"info", "pose"}) {
+    EXPECT_NE(top.out.find(cmd), std::string::npos) << top.out;
+    const CliRun r = run(cmd + " --help");
+    EXPECT_EQ(r.status, 0) << cmd;
+    EXPECT_NE(r.out.find("usage: sca " + cmd), std::string::npos) << r.out;
+  }
+}
+
+TEST(Cli, WrongArgumentsAreOneLineErrorsWithStatus2) {
+  for (const std::string& args : std::vector<std::string>{"nosuchcommand", "info", "info a b", "info " + model("panda") + " --bogus",
+                                 "pose " + model("panda") + " --q 1,2,3",
+                                 "pose " + model("panda") + " --q 0,0,0,0,0,0,0,0,x",
+                                 "pose " + model("panda") + " --config nosuchpose",
+                                 "pose " + model("panda") + " --q"}) {
+    const CliRun r = run(args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << args << "\n" << r.out;
+  }
+}
+
+TEST(Cli, BadModelIsAnErrorNamingTheFile) {
+  const CliRun r = run("info /nonexistent/model");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("/nonexistent/model"), std::string::npos) << r.out;
+}
+
+TEST(Cli, InfoJsonHasTheDocumentedKeys) {
+  const CliRun r = run("info " + model("panda") + " --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (const char* key : {"\"name\"", "\"dof\"", "\"dof_torque\"", "\"dof_position\"", "\"joints\"", "\"links\"",
+                          "\"volumes\"", "\"points\"", "\"checked_pairs\"", "\"excluded_pairs\"", "\"mass_kg\""})
+    EXPECT_NE(r.out.find(key), std::string::npos) << key;
+  EXPECT_NE(r.out.find("\"dof\":9"), std::string::npos) << r.out;
+}
+
+TEST(Cli, PoseJsonListsWorldPoints) {
+  const CliRun r = run("pose " + model("panda") + " --config default --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(r.out.rfind("{\"volumes\":[{\"name\":\"panda_link0\",\"link\":\"panda_link0\",\"radius\":", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("\"points_world\":[["), std::string::npos);
+}
+
+}  // namespace
