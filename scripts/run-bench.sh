@@ -17,7 +17,7 @@ for exe in distance_bench dynamics_bench cycle_bench; do
   cmd="$bin --benchmark_filter=$filter --benchmark_repetitions=$reps --benchmark_min_time=$min_time --benchmark_report_aggregates_only=true --benchmark_out=results/$name.json --benchmark_out_format=json"
   echo "== $cmd"
   $cmd > /dev/null
-  python3 scripts/bench_table.py "results/$name.json" --command "$cmd" --flags "-O3 ${flags}" > "results/$name.md"
+  python3 scripts/bench_table.py "results/$name.json" --command "$cmd" --flags "${flags}" > "results/$name.md"
   echo
   cat "results/$name.md"
   echo
