@@ -1,0 +1,79 @@
+// Dynamics/<backend>: setConfiguration + massMatrix (18) + gravityTorques (32) on the standard
+// workload's configurations (bench_common), for every registered dynamics backend, in one run.
+// Dynamics/<backend>/jacobians: setConfiguration + one point Jacobian (19) per link.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sca/dynamics.hpp"
+#include "support/bench_common.hpp"
+
+namespace {
+
+std::unique_ptr<sca::DynamicsBackend> make(benchmark::State& state, const std::string& name) {
+  try {
+    return sca::makeDynamicsBackend(name, sca::bench::context().model);
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return nullptr;
+  }
+}
+
+void setDofCounters(benchmark::State& state, double dof) {
+  state.counters["dof"] = dof;
+  state.counters["configs/s"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void massAndGravity(benchmark::State& state, const std::string& backend_name) {
+  const sca::bench::BenchContext& ctx = sca::bench::context();
+  const auto n = ctx.model.dof();
+  auto backend = make(state, backend_name);
+  if (!backend) return;
+  Eigen::MatrixXd M(n, n);
+  Eigen::VectorXd g(n);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    backend->setConfiguration(ctx.configurations[k++ % ctx.configurations.size()]);
+    backend->massMatrix(M);
+    backend->gravityTorques(g);
+    benchmark::DoNotOptimize(M.data());
+    benchmark::DoNotOptimize(g.data());
+    benchmark::ClobberMemory();
+  }
+  setDofCounters(state, n);
+}
+
+void jacobians(benchmark::State& state, const std::string& backend_name) {
+  const sca::bench::BenchContext& ctx = sca::bench::context();
+  const auto n = ctx.model.dof();
+  const auto links = static_cast<sca::LinkIndex>(ctx.model.kinematics.links.size());
+  auto backend = make(state, backend_name);
+  if (!backend) return;
+  Eigen::Matrix3Xd J(3, n);
+  const Eigen::Vector3d p_L(0.01, 0.02, 0.03);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    backend->setConfiguration(ctx.configurations[k++ % ctx.configurations.size()]);
+    for (sca::LinkIndex l = 0; l < links; ++l) {
+      backend->pointJacobian(l, p_L, J);
+      benchmark::DoNotOptimize(J.data());
+    }
+    benchmark::ClobberMemory();
+  }
+  setDofCounters(state, n);
+  state.counters["ns/jacobian"] = benchmark::Counter(links * 1e-9,
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  sca::bench::initialize(&argc, argv);
+  for (const auto& b : sca::dynamicsBackends())
+    benchmark::RegisterBenchmark(("Dynamics/" + b.name).c_str(), massAndGravity, b.name)->Unit(benchmark::kMicrosecond);
+  for (const auto& b : sca::dynamicsBackends())
+    benchmark::RegisterBenchmark(("Dynamics/" + b.name + "/jacobians").c_str(), jacobians, b.name)->Unit(benchmark::kMicrosecond);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
