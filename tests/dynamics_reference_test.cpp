@@ -5,6 +5,9 @@
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <string>
 #include <random>
 #include <vector>
 
@@ -92,15 +95,30 @@ TEST(ReferenceDynamics, PendulumThroughFixedJointMatchesClosedForm) {
   }
 }
 
-class ReferenceOnHandBuilt : public ::testing::TestWithParam<int> {
+// Parameter: a hand-built tree (dynamics_test_models.hpp) or a directory under models/.
+class ReferenceOnModels : public ::testing::TestWithParam<std::string> {
  protected:
+  void SetUp() override {
+    for (const test::NamedModel& m : test::handBuiltModels())
+      if (m.name == GetParam()) return;
+    if (!std::filesystem::exists(test::modelsDir() / GetParam())) GTEST_SKIP() << "models/" << GetParam() << " not in this tree yet";
+  }
   const test::NamedModel& named() const {
-    static const std::vector<test::NamedModel> models = test::handBuiltModels();
-    return models.at(GetParam());
+    static std::map<std::string, test::NamedModel> cache;
+    auto it = cache.find(GetParam());
+    if (it == cache.end()) {
+      test::NamedModel m{GetParam(), {}};
+      bool found = false;
+      for (test::NamedModel& h : test::handBuiltModels())
+        if (h.name == GetParam()) m = std::move(h), found = true;
+      if (!found) m.model = loadModel(test::modelsDir() / GetParam());
+      it = cache.emplace(GetParam(), std::move(m)).first;
+    }
+    return it->second;
   }
 };
 
-TEST_P(ReferenceOnHandBuilt, PointJacobianMatchesCentralDifferencesOfForwardKinematics) {
+TEST_P(ReferenceOnModels, PointJacobianMatchesCentralDifferencesOfForwardKinematics) {
   const Model& model = named().model;
   const auto n = model.dof();
   const auto links = model.kinematics.links.size();
@@ -128,7 +146,7 @@ TEST_P(ReferenceOnHandBuilt, PointJacobianMatchesCentralDifferencesOfForwardKine
   }
 }
 
-TEST_P(ReferenceOnHandBuilt, GravityTorquesAreTheGradientOfThePotentialEnergy) {
+TEST_P(ReferenceOnModels, GravityTorquesAreTheGradientOfThePotentialEnergy) {
   const Model& model = named().model;
   ReferenceDynamics dyn(model);
   std::mt19937 rng(12);
@@ -148,7 +166,7 @@ TEST_P(ReferenceOnHandBuilt, GravityTorquesAreTheGradientOfThePotentialEnergy) {
   }
 }
 
-TEST_P(ReferenceOnHandBuilt, MassMatrixEqualsColumnsOfRneaAndIsSymmetricPositiveDefinite) {
+TEST_P(ReferenceOnModels, MassMatrixEqualsColumnsOfRneaAndIsSymmetricPositiveDefinite) {
   const Model& model = named().model;
   const auto n = model.dof();
   ReferenceDynamics dyn(model);
@@ -175,7 +193,7 @@ TEST_P(ReferenceOnHandBuilt, MassMatrixEqualsColumnsOfRneaAndIsSymmetricPositive
 // Velocity terms of the RNEA: C(q, qd) qd = tau(q, qd, 0) - g(q) must satisfy the power
 // identity qd^T C qd = 1/2 qd^T Mdot qd (Mdot - 2C skew-symmetric), with Mdot from central
 // differences of the CRBA along qd.
-TEST_P(ReferenceOnHandBuilt, RneaVelocityTermsSatisfyThePowerIdentity) {
+TEST_P(ReferenceOnModels, RneaVelocityTermsSatisfyThePowerIdentity) {
   const Model& model = named().model;
   const auto n = model.dof();
   ReferenceDynamics dyn(model);
@@ -201,7 +219,7 @@ TEST_P(ReferenceOnHandBuilt, RneaVelocityTermsSatisfyThePowerIdentity) {
   }
 }
 
-TEST_P(ReferenceOnHandBuilt, HotCallsDoNotAllocate) {
+TEST_P(ReferenceOnModels, HotCallsDoNotAllocate) {
   const Model& model = named().model;
   const auto n = model.dof();
   ReferenceDynamics dyn(model);
@@ -232,10 +250,15 @@ TEST_P(ReferenceOnHandBuilt, HotCallsDoNotAllocate) {
   EXPECT_EQ(g_malloc_calls.load(), 0) << "malloc/calloc/realloc calls";
 }
 
-INSTANTIATE_TEST_SUITE_P(HandBuilt, ReferenceOnHandBuilt, ::testing::Range(0, 5),
-                         [](const ::testing::TestParamInfo<int>& info) {
-                           return test::handBuiltModels().at(info.param).name;
-                         });
+std::vector<std::string> handBuiltNames() {
+  std::vector<std::string> names;
+  for (const test::NamedModel& m : test::handBuiltModels()) names.push_back(m.name);
+  return names;
+}
+INSTANTIATE_TEST_SUITE_P(HandBuilt, ReferenceOnModels, ::testing::ValuesIn(handBuiltNames()),
+                         [](const auto& info) { return info.param; });
+INSTANTIATE_TEST_SUITE_P(Robots, ReferenceOnModels, ::testing::Values("justin", "baxter", "panda"),
+                         [](const auto& info) { return info.param; });
 
 // The allocation counter itself must see an Eigen heap temporary, or the test above proves nothing.
 TEST(ReferenceDynamics, MallocCounterSeesEigenAllocations) {
