@@ -24,15 +24,23 @@
 // --- malloc interposition: Eigen allocates with std::malloc, not operator new, so the
 // AllocationCounter alone would miss a dynamic Eigen temporary. glibc lets the executable
 // interpose malloc/calloc/realloc; these forward to glibc's own entry points and count.
+// Under AddressSanitizer (which owns malloc) the interposition is off and only operator new
+// is counted.
+#if defined(__SANITIZE_ADDRESS__)
+#define SCA_COUNT_MALLOC 0
+#else
+#define SCA_COUNT_MALLOC 1
+#endif
+namespace {
+std::atomic<bool> g_count_mallocs{false};
+std::atomic<long> g_malloc_calls{0};
+}  // namespace
+#if SCA_COUNT_MALLOC
 extern "C" {
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
 void* __libc_realloc(void*, std::size_t);
 }
-namespace {
-std::atomic<bool> g_count_mallocs{false};
-std::atomic<long> g_malloc_calls{0};
-}  // namespace
 extern "C" void* malloc(std::size_t n) {
   if (g_count_mallocs.load(std::memory_order_relaxed)) g_malloc_calls.fetch_add(1, std::memory_order_relaxed);
   return __libc_malloc(n);
@@ -45,6 +53,7 @@ extern "C" void* realloc(void* p, std::size_t n) {
   if (g_count_mallocs.load(std::memory_order_relaxed)) g_malloc_calls.fetch_add(1, std::memory_order_relaxed);
   return __libc_realloc(p, n);
 }
+#endif
 
 namespace sca {
 namespace {
@@ -262,6 +271,7 @@ INSTANTIATE_TEST_SUITE_P(Robots, ReferenceOnModels, ::testing::Values("justin", 
 
 // The allocation counter itself must see an Eigen heap temporary, or the test above proves nothing.
 TEST(ReferenceDynamics, MallocCounterSeesEigenAllocations) {
+  if (!SCA_COUNT_MALLOC) GTEST_SKIP() << "malloc interposition is off under AddressSanitizer";
   g_malloc_calls = 0;
   g_count_mallocs = true;
   Eigen::VectorXd v(100);
