@@ -112,13 +112,17 @@ class Epa {
     return best;
   }
 
-  // Replaces the faces visible from vertex w by the cone from w to their horizon.
+  // Replaces the faces visible from vertex w by the cone from w to their horizon. A face counts
+  // as visible only when w lies beyond its plane by more than kEpaAbsTol: a face coplanar with
+  // w must stay, or the cone over its edges would fold over it (an inverted face, whose negative
+  // offset then hides the true nearest face). The face being expanded is always visible, since
+  // expansion requires a gap above kEpaAbsTol.
   bool expand(int w) {
     const Eigen::Vector3d& z = ws_.vertices[w].z;
     ws_.horizon_count = 0;
     for (int f = 0; f < ws_.face_count; ++f) {
       EpaWorkspace::Face& face = ws_.faces[f];
-      if (!face.alive || !(face.n.dot(z - ws_.vertices[face.v[0]].z) > 0.0)) continue;
+      if (!face.alive || !(face.n.dot(z - ws_.vertices[face.v[0]].z) > kEpaAbsTol)) continue;
       face.alive = false;
       for (int e = 0; e < 3; ++e)
         if (!addHorizonEdge(face.v[e], face.v[(e + 1) % 3])) return false;

@@ -53,7 +53,9 @@ inline PairDistance queryBothWays(const std::vector<Eigen::Vector3d>& a, double 
     EXPECT_LT((ab.p_W_a - ba.p_W_b).norm(), 1e3 * kMirrorTol) << what;
     EXPECT_LT((ab.p_W_b - ba.p_W_a).norm(), 1e3 * kMirrorTol) << what;
   }
-  if (points_unique) EXPECT_LT((ab.e_W + ba.e_W).norm(), 1e3 * kMirrorTol) << what;
+  if (points_unique) {
+    EXPECT_LT((ab.e_W + ba.e_W).norm(), 1e3 * kMirrorTol) << what;
+  }
   EXPECT_EQ(ab.status, ba.status) << what;
   EXPECT_TRUE(ab.p_W_a.allFinite() && ab.p_W_b.allFinite() && ab.e_W.allFinite()) << what;
   EXPECT_NEAR(ab.e_W.norm(), 1.0, 1e-12) << what;
