@@ -22,8 +22,11 @@ using test::pts;
 using test::queryBothWays;
 namespace truth = test::truth;
 
-// Tolerances, one table. Measured worst errors (see the table this program prints) are about
-// 1e-15..1e-13 m; the bounds below leave room and come from the algorithms' own tolerances:
+// Tolerances, one table. Measured worst errors (the table this program prints at the end):
+// distance <= 2.2e-16 m in every separated case and <= 2.8e-16 m for penetrating boxes; 7.5e-12 m
+// for crossing capsules (the constructed crossing is exact only to rounding); points <= 6.5e-14 m
+// where unique; directions <= 3.5e-12. The bounds below leave room and come from the
+// algorithms' own stopping tolerances:
 struct Tolerance {
   double distance_m, point_m, direction;
 };
