@@ -40,13 +40,13 @@ def main():
         print("no aggregate results in " + args.json_file, file=sys.stderr)
         return 1
 
-    def per_iter_us(b):
+    def per_iter_us(b, key="real_time"):
         scale = {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}[b.get("time_unit", "ns")]
-        return b["real_time"] * scale
+        return b[key] * scale
 
     out = []
-    out.append("| benchmark | median µs/iter | median ns/pair | CV | ratio to reference |")
-    out.append("|---|---:|---:|---:|---:|")
+    out.append("| benchmark | median wall µs/iter | median CPU µs/iter | median ns/pair (CPU) | CV (wall) | ratio to reference (CPU) |")
+    out.append("|---|---:|---:|---:|---:|---:|")
     for name, aggs in rows.items():
         med = aggs.get("median")
         if med is None:
@@ -54,13 +54,16 @@ def main():
         family = name.split("/")[0]
         ref = rows.get(family + "/reference", {}).get("median")
         t = per_iter_us(med)
-        ratio = "%.2f×" % (t / per_iter_us(ref)) if ref is not None else "–"
+        t_cpu = per_iter_us(med, "cpu_time")
+        ratio = "%.2f×" % (t_cpu / per_iter_us(ref, "cpu_time")) if ref is not None else "–"
         ns_pair = "%.1f" % med["ns/pair"] if "ns/pair" in med else "–"
         cv = aggs.get("cv")
         cv_text = "%.1f%%" % (100.0 * cv["real_time"]) if cv is not None else "–"
-        out.append("| %s | %.2f | %s | %s | %s |" % (name, t, ns_pair, cv_text, ratio))
+        out.append("| %s | %.2f | %.2f | %s | %s | %s |" % (name, t, t_cpu, ns_pair, cv_text, ratio))
     out.append("")
-    out.append("Ratio > 1 means slower than the reference in the same run. CV: coefficient of variation over the repetitions.")
+    out.append("Ratio > 1 means slower than the reference in the same run. CPU time is the process's own time per")
+    out.append("iteration (robust on this shared machine); wall time includes waiting for a core. CV: coefficient of")
+    out.append("variation of wall time over the repetitions.")
     out.append("")
     out.append("Machine: %s, %s cores (%s MHz), %s; compiler %s; flags %s." % (
         ctx.get("host_name", "?"), ctx.get("num_cpus", "?"), ctx.get("mhz_per_cpu", "?"),
