@@ -8,6 +8,7 @@ The generated files are committed; check_model.py verifies them independently.
 Frames: world z up, x forward, y to the robot's left. Zero configuration: arms stretched
 sideways (T-pose), torso upright, fingers straight, legs diagonal.
 """
+import itertools
 import math
 import os
 
@@ -216,7 +217,7 @@ def build_volumes():
         vol(g, f"{side}_flange", a + "7", 0.05, [(0, 0, 0.02), (0, 0, 0.06)])
         # hand: box over palm and every finger configuration (fingers have no own volume)
         vol(g, f"{side}_hand", f"{side}_hand_palm_link", 0.03,
-            [(x, s * y, z) for (x, y, z) in box_pts(-0.005, 0.10, -0.04, 0.07, 0.005, 0.215)])
+            [(x, s * y, z) for (x, y, z) in box_pts(-0.005, 0.10, -0.04, 0.07, 0.03, 0.215)])
     g = "mobile platform (5 volumes, 16 points)"
     vol(g, "platform_base", "platform_link", 0.05, box_pts(-0.25, 0.25, -0.20, 0.20, 0.15, 0.45))
     for leg in LEGS:
@@ -343,9 +344,120 @@ def write_ssv(path):
     open(path, "w").write("\n".join(out))
 
 
+# ----------------------------------------------------------------------------------------
+# SRDF: excluded pairs (76 of 378 -> 302 checked) and named states
+# ----------------------------------------------------------------------------------------
+
+
+def vol_link(name):
+    return next(v[2] for v in VOLUMES if v[1] == name)
+
+
+def exclusions():
+    """(link1, link2, reason, comment) -- every volume is on its own link, so link pairs and
+    volume pairs correspond one to one."""
+    vol_links = [v[2] for v in VOLUMES]
+    parent = {j["child"]: j["parent"] for j in joints}
+    out = []
+    # Adjacent: the two volume links are connected by one joint
+    for j in joints:
+        if j["parent"] in vol_links and j["child"] in vol_links:
+            out.append((j["parent"], j["child"], "Adjacent", f"joint {j['name']}"))
+    assert len(out) == 27, len(out)
+    legs = [f"leg_{l}_link" for l in LEGS]
+    for l in legs:
+        out.append(("world", l, "Always in contact: wheel on floor",
+                    "the leg volume encloses the wheel, which stands on the floor"))
+    for side in ARM_NAMES:
+        out.append((f"{side}_arm_link5", f"{side}_arm_link7", "Always in contact: wrist",
+                    "only joint 6 between them; the flange stays inside the forearm's end cap"))
+        out.append((f"{side}_arm_link6", f"{side}_hand_palm_link", "Always in contact: wrist",
+                    "only joint 7 (rotation about the common wrist axis) between them: constant distance"))
+    upper = ["torso_link1", "torso_link2", "torso_link3", "torso_link4", "neck_link",
+             "left_arm_link1", "right_arm_link1"]
+    for l in upper:
+        out.append(("world", l, "Never", "torso/neck/shoulder stay > 0.3 m above the floor"))
+    for a, b in itertools.combinations(legs, 2):
+        out.append((a, b, "Never", "leg swing limits keep the legs > 0.15 m apart"))
+    for l in legs:
+        for u in upper:
+            out.append((l, u, "Never", "legs stay below z = 0.3 m; torso/neck/shoulders stay > 0.25 m away"))
+    assert len(out) == 76, len(out)
+    return out
+
+
+def mirror_left(q_left):
+    """Right-arm values mirroring left-arm values (the right mount is the left one mirrored
+    in y): joints 1, 3, 5, 7 change sign, 2, 4, 6 keep it."""
+    return {n.replace("left_", "right_"): (-v if n[-1] in "1357" else v) for n, v in q_left.items()}
+
+
+_HOME_L = {"left_arm_joint1": 1.5708, "left_arm_joint2": 1.3, "left_arm_joint3": -1.5708,
+           "left_arm_joint4": 1.2}
+STATES = {
+    "home": ("relaxed: upper arms down, forearms forward, fingers straight; no pair within 0.04 m",
+             dict(**_HOME_L, **mirror_left(_HOME_L))),
+    "arms_crossed": ("entangled arms (paper IV/V): forearms crossed in front of the chest, left over "
+                     "right; many pairs within d_start, none penetrating",
+                     {"left_arm_joint1": 1.12, "left_arm_joint2": 1.47, "left_arm_joint3": -0.48,
+                      "left_arm_joint4": 1.97, "right_arm_joint1": -1.01, "right_arm_joint2": 1.70,
+                      "right_arm_joint3": 0.55, "right_arm_joint4": 1.26}),
+    "arms_forward": ("both arms stretched forward horizontally at shoulder height",
+                     {"left_arm_joint2": 1.5708, "right_arm_joint2": 1.5708}),
+    "hands_together": ("hands about 4 cm apart in front of the chest (paper Fig. 8: left hand vs right hand)",
+                       {"left_arm_joint1": 1.28, "left_arm_joint2": 1.14, "left_arm_joint3": -1.22,
+                        "left_arm_joint4": 1.79, "right_arm_joint1": -1.25, "right_arm_joint2": 1.43,
+                        "right_arm_joint3": 1.18, "right_arm_joint4": 1.70}),
+    "torso_bent": ("torso bent forward over the platform, head tilted down, arms relaxed, legs spread",
+                   dict(torso_joint2=0.8, torso_joint3=-0.3, neck_tilt_joint=0.5, leg_fl_joint=-0.4,
+                        leg_fr_joint=0.4, leg_rl_joint=0.4, leg_rr_joint=-0.4,
+                        **_HOME_L, **mirror_left(_HOME_L))),
+}
+
+
+def write_srdf(path):
+    out = ['<?xml version="1.0"?>',
+           "<!-- Justin-like stand-in (not DLR data): semantic description, MoveIt convention.",
+           "     Generated by generate_model.py. 28 volumes, each on its own link -> 378 pairs;",
+           "     76 disabled here (27 Adjacent, 8 Always in contact, 41 Never) -> 302 checked,",
+           "     as in the paper (III.B). 'Never' pairs were confirmed by check_model.py (sample option)",
+           "     (minimum over 20000 random configurations, see README.md). -->",
+           '<robot name="justin">', ""]
+    groups = {
+        "torso": [j["name"] for j in joints if j["name"].startswith("torso_joint")],
+        "left_arm": [f"left_arm_joint{k}" for k in range(1, 8)],
+        "right_arm": [f"right_arm_joint{k}" for k in range(1, 8)],
+        "left_hand": [j["name"] for j in joints if j["name"].startswith("left_hand_") and j["type"] != "fixed"],
+        "right_hand": [j["name"] for j in joints if j["name"].startswith("right_hand_") and j["type"] != "fixed"],
+        "head": ["neck_pan_joint", "neck_tilt_joint"],
+        "platform_legs": [n for n in POSITION_JOINTS if n.startswith(("leg_", "wheel_"))],
+    }
+    for g, js in groups.items():
+        out.append(f'  <group name="{g}">')
+        out += [f'    <joint name="{n}"/>' for n in js]
+        out.append("  </group>")
+    out.append('  <group name="all">')
+    out += [f'    <group name="{g}"/>' for g in groups]
+    out.append("  </group>")
+    out.append("")
+    out.append("  <!-- named configurations; joints not mentioned are 0 -->")
+    for name, (comment, q) in STATES.items():
+        out.append(f"  <!-- {name}: {comment} -->")
+        out.append(f'  <group_state name="{name}" group="all">')
+        out += [f'    <joint name="{n}" value="{fmt(v)}"/>' for n, v in q.items()]
+        out.append("  </group_state>")
+    out.append("")
+    last = None
+    for a, b, r, c in exclusions():
+        if (r, c) != last:
+            out.append(f"  <!-- {r}: {c} -->")
+            last = (r, c)
+        out.append(f'  <disable_collisions link1="{a}" link2="{b}" reason="{r}"/>')
+    out += ["", "</robot>", ""]
+    open(path, "w").write("\n".join(out))
+
+
 if __name__ == "__main__":
     write_urdf(os.path.join(HERE, "justin.urdf"))
     write_ssv(os.path.join(HERE, "justin.ssv.yaml"))
-    if os.path.exists(os.path.join(HERE, "justin.srdf")) or "write_srdf" in globals():
-        if "write_srdf" in globals():
-            write_srdf(os.path.join(HERE, "justin.srdf"))
+    write_srdf(os.path.join(HERE, "justin.srdf"))
