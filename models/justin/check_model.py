@@ -152,6 +152,9 @@ def hull_distance(P, Q):
     return d
 
 
+FINGER_TIP = 0.06      # length of the last phalanx (no child joint), as in generate_model.py
+FINGER_RADIUS = 0.012  # largest phalanx radius
+
 # ------------------------------------------------------------------ file readers
 
 
@@ -256,6 +259,7 @@ def read_ssv(path):
 
 class Model:
     def __init__(self, d):
+        d = os.path.abspath(d)
         name = os.path.basename(os.path.normpath(d))
         self.name = name
         self.robot, self.links, self.joints = read_urdf(os.path.join(d, name + ".urdf"))
@@ -500,6 +504,45 @@ def main(argv):
         for (i, j), d_ in sorted(best.items(), key=lambda x: -x[1]):
             print(f"  {d_:8.4f}  {M.vols[i]['name']}[{M.vols[i]['link']}] - {M.vols[j]['name']}[{M.vols[j]['link']}]"
                   f"  {'EXCLUDED: ' + exc[(i, j)] if (i, j) in exc else ''}")
+    # finger coverage: the hand volume (an axis-aligned box in the palm frame) must contain every
+    # finger phalanx (segment from joint origin to the next joint / tip, grown by the phalanx radius)
+    if "--fingers" in opts:
+        n = int(opts[opts.index("--fingers") + 1])
+        rng = random.Random(2)
+        worst = {}
+        for v in M.vols:
+            if not v["name"].endswith("hand"):
+                continue
+            P = v["points"]
+            lo = [min(p[k] for p in P) for k in range(3)]
+            hi = [max(p[k] for p in P) for k in range(3)]
+            palm = v["link"]
+            fj = [j for j in M.movable if j["name"].startswith(palm.replace("palm_link", ""))]
+            for it in range(n):
+                q = {j["name"]: rng.uniform(j["limit"]["lower"], j["limit"]["upper"]) for j in fj}
+                if it < 2:
+                    q = {j["name"]: j["limit"]["lower" if it == 0 else "upper"] for j in fj}
+                T = M.fk(q)
+                Tp = T[palm]
+                # inverse of a rigid transform
+                R = [[Tp[c][r] for c in range(3)] for r in range(3)]
+                t = [-sum(R[r][c] * Tp[c][3] for c in range(3)) for r in range(3)]
+                inv = homog(R, t)
+                for j in fj:
+                    L = j["child"]
+                    nxt = [c for c in M.children.get(L, [])]
+                    ends = [c["xyz"] for c in nxt] or [(0, 0, FINGER_TIP)]
+                    for e in [(0, 0, 0)] + [tuple(x) for x in ends]:
+                        p = apply(mat_mul(inv, T[L]), e)
+                        out = norm(tuple(max(lo[k] - p[k], 0, p[k] - hi[k]) for k in range(3)))
+                        margin = v["radius"] - out - FINGER_RADIUS
+                        key = v["name"]
+                        worst[key] = min(worst.get(key, 1e9), margin)
+        for k, m in worst.items():
+            print(f"finger coverage of volume '{k}' over {n} finger configurations: worst margin {m * 1000:.1f} mm"
+                  + ("" if m >= 0 else "  <-- finger leaves the volume"))
+            if m < 0:
+                fail(f"fingers not covered by {k}")
     print("RESULT:", "OK" if ok else "FAILED")
     return 0 if ok else 1
 

@@ -126,14 +126,14 @@ PALM_LEN = 0.11
 FINGER = [  # link suffix, length, mass, radius
     ("link1", 0.02, 0.03, 0.012), ("link2", 0.055, 0.05, 0.011), ("link3", 0.06, 0.04, 0.010),
 ]
-FINGER_LIMITS = [(-0.52, 0.52, 2.0), (-0.17, 1.57, 2.0), (0.0, 1.57, 1.0)]   # lower, upper, effort
+FINGER_LIMITS = [(-0.26, 0.26, 2.0), (-0.17, 1.57, 2.0), (0.0, 1.57, 1.0)]   # lower, upper, effort
 
 
 def finger_bases(s):
     """finger: (xyz in palm frame, rpy).  Palm frame: z along the hand, x palm normal (fingers
     flex toward +x), y across the palm; mirrored in y for the right hand."""
     return {
-        "thumb": ((0.03, s * 0.055, 0.04), (-s * 0.6, 0.0, 0.0)),
+        "thumb": ((0.02, s * 0.05, 0.06), (0.0, 0.0, 0.0)),
         "index": ((0.0, s * 0.035, PALM_LEN), (0, 0, 0)),
         "middle": ((0.0, 0.0, PALM_LEN), (0, 0, 0)),
         "ring": ((0.0, -s * 0.035, PALM_LEN), (0, 0, 0)),
@@ -217,7 +217,7 @@ def build_volumes():
         vol(g, f"{side}_flange", a + "7", 0.05, [(0, 0, 0.02), (0, 0, 0.06)])
         # hand: box over palm and every finger configuration (fingers have no own volume)
         vol(g, f"{side}_hand", f"{side}_hand_palm_link", 0.03,
-            [(x, s * y, z) for (x, y, z) in box_pts(-0.005, 0.10, -0.04, 0.07, 0.03, 0.215)])
+            [(x, s * y, z) for (x, y, z) in box_pts(-0.005, 0.13, -0.055, 0.07, 0.03, 0.23)])
     g = "mobile platform (5 volumes, 16 points)"
     vol(g, "platform_base", "platform_link", 0.05, box_pts(-0.25, 0.25, -0.20, 0.20, 0.15, 0.45))
     for leg in LEGS:

@@ -384,9 +384,9 @@
   <joint name="left_hand_thumb_joint1" type="revolute">
     <parent link="left_hand_palm_link"/>
     <child link="left_hand_thumb_link1"/>
-    <origin xyz="0.03 0.055 0.04" rpy="-0.6 0.0 0.0"/>
+    <origin xyz="0.02 0.05 0.06" rpy="0.0 0.0 0.0"/>
     <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="-0.52" upper="0.52" effort="2.0" velocity="3.0"/>
+    <limit lower="-0.26" upper="0.26" effort="2.0" velocity="3.0"/>
   </joint>
   <!-- left_hand_thumb_link1: thumb phalanx 1, 0.03 kg -->
   <link name="left_hand_thumb_link1">
@@ -434,7 +434,7 @@
     <child link="left_hand_index_link1"/>
     <origin xyz="0.0 0.035 0.11" rpy="0.0 0.0 0.0"/>
     <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="-0.52" upper="0.52" effort="2.0" velocity="3.0"/>
+    <limit lower="-0.26" upper="0.26" effort="2.0" velocity="3.0"/>
   </joint>
   <!-- left_hand_index_link1: index phalanx 1, 0.03 kg -->
   <link name="left_hand_index_link1">
@@ -482,7 +482,7 @@
     <child link="left_hand_middle_link1"/>
     <origin xyz="0.0 0.0 0.11" rpy="0.0 0.0 0.0"/>
     <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="-0.52" upper="0.52" effort="2.0" velocity="3.0"/>
+    <limit lower="-0.26" upper="0.26" effort="2.0" velocity="3.0"/>
   </joint>
   <!-- left_hand_middle_link1: middle phalanx 1, 0.03 kg -->
   <link name="left_hand_middle_link1">
@@ -530,7 +530,7 @@
     <child link="left_hand_ring_link1"/>
     <origin xyz="0.0 -0.035 0.11" rpy="0.0 0.0 0.0"/>
     <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="-0.52" upper="0.52" effort="2.0" velocity="3.0"/>
+    <limit lower="-0.26" upper="0.26" effort="2.0" velocity="3.0"/>
   </joint>
   <!-- left_hand_ring_link1: ring phalanx 1, 0.03 kg -->
   <link name="left_hand_ring_link1">
@@ -706,9 +706,9 @@
   <joint name="right_hand_thumb_joint1" type="revolute">
     <parent link="right_hand_palm_link"/>
     <child link="right_hand_thumb_link1"/>
-    <origin xyz="0.03 -0.055 0.04" rpy="0.6 0.0 0.0"/>
+    <origin xyz="0.02 -0.05 0.06" rpy="0.0 0.0 0.0"/>
     <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="-0.52" upper="0.52" effort="2.0" velocity="3.0"/>
+    <limit lower="-0.26" upper="0.26" effort="2.0" velocity="3.0"/>
   </joint>
   <!-- right_hand_thumb_link1: thumb phalanx 1, 0.03 kg -->
   <link name="right_hand_thumb_link1">
@@ -756,7 +756,7 @@
     <child link="right_hand_index_link1"/>
     <origin xyz="0.0 -0.035 0.11" rpy="0.0 0.0 0.0"/>
     <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="-0.52" upper="0.52" effort="2.0" velocity="3.0"/>
+    <limit lower="-0.26" upper="0.26" effort="2.0" velocity="3.0"/>
   </joint>
   <!-- right_hand_index_link1: index phalanx 1, 0.03 kg -->
   <link name="right_hand_index_link1">
@@ -804,7 +804,7 @@
     <child link="right_hand_middle_link1"/>
     <origin xyz="0.0 0.0 0.11" rpy="0.0 0.0 0.0"/>
     <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="-0.52" upper="0.52" effort="2.0" velocity="3.0"/>
+    <limit lower="-0.26" upper="0.26" effort="2.0" velocity="3.0"/>
   </joint>
   <!-- right_hand_middle_link1: middle phalanx 1, 0.03 kg -->
   <link name="right_hand_middle_link1">
@@ -852,7 +852,7 @@
     <child link="right_hand_ring_link1"/>
     <origin xyz="0.0 0.035 0.11" rpy="0.0 0.0 0.0"/>
     <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="-0.52" upper="0.52" effort="2.0" velocity="3.0"/>
+    <limit lower="-0.26" upper="0.26" effort="2.0" velocity="3.0"/>
   </joint>
   <!-- right_hand_ring_link1: ring phalanx 1, 0.03 kg -->
   <link name="right_hand_ring_link1">
