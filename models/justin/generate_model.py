@@ -217,7 +217,7 @@ def build_volumes():
         vol(g, f"{side}_flange", a + "7", 0.05, [(0, 0, 0.02), (0, 0, 0.06)])
         # hand: box over palm and every finger configuration (fingers have no own volume)
         vol(g, f"{side}_hand", f"{side}_hand_palm_link", 0.03,
-            [(x, s * y, z) for (x, y, z) in box_pts(-0.005, 0.13, -0.055, 0.07, 0.03, 0.23)])
+            [(x, s * y, z) for (x, y, z) in box_pts(-0.012, 0.13, -0.06, 0.075, 0.03, 0.235)])
     g = "mobile platform (5 volumes, 16 points)"
     vol(g, "platform_base", "platform_link", 0.05, box_pts(-0.25, 0.25, -0.20, 0.20, 0.15, 0.45))
     for leg in LEGS:
@@ -405,9 +405,9 @@ STATES = {
     "arms_forward": ("both arms stretched forward horizontally at shoulder height",
                      {"left_arm_joint2": 1.5708, "right_arm_joint2": 1.5708}),
     "hands_together": ("hands about 4 cm apart in front of the chest (paper Fig. 8: left hand vs right hand)",
-                       {"left_arm_joint1": 1.28, "left_arm_joint2": 1.14, "left_arm_joint3": -1.22,
-                        "left_arm_joint4": 1.79, "right_arm_joint1": -1.25, "right_arm_joint2": 1.43,
-                        "right_arm_joint3": 1.18, "right_arm_joint4": 1.70}),
+                       {"left_arm_joint1": 1.51, "left_arm_joint2": 0.95, "left_arm_joint3": -1.35,
+                        "left_arm_joint4": 2.03, "right_arm_joint1": -1.15, "right_arm_joint2": 1.17,
+                        "right_arm_joint3": 1.05, "right_arm_joint4": 1.79}),
     "torso_bent": ("torso bent forward over the platform, head tilted down, arms relaxed, legs spread",
                    dict(torso_joint2=0.8, torso_joint3=-0.3, neck_tilt_joint=0.5, leg_fl_joint=-0.4,
                         leg_fr_joint=0.4, leg_rl_joint=0.4, leg_rr_joint=-0.4,
