@@ -208,12 +208,12 @@ def build_volumes():
         s = 1 if side == "left" else -1
         g = f"{side} arm (8 volumes, 21 points)"
         a = f"{side}_arm_link"
-        vol(g, f"{side}_shoulder", a + "1", 0.075, [(0, 0, 0.10)])
+        vol(g, f"{side}_shoulder", a + "1", 0.075, [(0, 0, 0.06), (0, 0, 0.20)])
         vol(g, f"{side}_upper_arm_a", a + "2", 0.07, [(0, 0, 0.0), (0, 0, 0.20)])
         vol(g, f"{side}_upper_arm_b", a + "3", 0.068, [(0, 0, 0.02), (0, 0, 0.20)])
         vol(g, f"{side}_elbow", a + "4", 0.068, [(0, 0, 0.0), (0, 0, 0.175)])
         vol(g, f"{side}_forearm", a + "5", 0.063, [(0, 0, 0.02), (0, 0, 0.195)])
-        vol(g, f"{side}_wrist", a + "6", 0.062, [(0, 0, 0.0), (0, 0, 0.03)])
+        vol(g, f"{side}_wrist", a + "6", 0.07, [(0, 0, 0.02)])
         vol(g, f"{side}_flange", a + "7", 0.05, [(0, 0, 0.02), (0, 0, 0.06)])
         # hand: box over palm and every finger configuration (fingers have no own volume)
         vol(g, f"{side}_hand", f"{side}_hand_palm_link", 0.03,
@@ -225,9 +225,9 @@ def build_volumes():
         # width 0.04 centred 0.08 m below the leg tip: farthest point 0.073 m from the centre)
         vol(g, f"leg_{leg}", f"leg_{leg}_link", 0.075, [(0.0, 0, 0.0), (LEG_LEN, 0, -0.075)])
     g = "torso (4 volumes, 10 points)"
-    vol(g, "torso_base", "torso_link1", 0.11, [(0, 0, 0.04), (0, 0, 0.08)])
-    vol(g, "torso_lower", "torso_link2", 0.095, [(0, 0, 0.04), (0, 0, 0.26)])
-    vol(g, "torso_upper", "torso_link3", 0.095, [(0, 0, 0.04), (0, 0, 0.21)])
+    vol(g, "torso_base", "torso_link1", 0.115, [(0, 0, 0.02), (0, 0, 0.10)])
+    vol(g, "torso_lower", "torso_link2", 0.095, [(0, 0, 0.03), (0, 0, 0.27)])
+    vol(g, "torso_upper", "torso_link3", 0.095, [(0, 0, 0.03), (0, 0, 0.22)])
     vol(g, "chest", "torso_link4", 0.10, [(0, y, z) for y in (-0.06, 0.06) for z in (0.04, 0.24)])
     g = "head (2 volumes, 6 points)"
     vol(g, "neck", "neck_link", 0.045, [(0, 0, 0.0), (0, 0, 0.08)])

@@ -31,7 +31,7 @@ volumes:
   - name: left_shoulder
     link: left_arm_link1
     radius: 0.075
-    points: [[0.0, 0.0, 0.1]]
+    points: [[0.0, 0.0, 0.06], [0.0, 0.0, 0.2]]
   - name: left_upper_arm_a
     link: left_arm_link2
     radius: 0.07
@@ -50,8 +50,8 @@ volumes:
     points: [[0.0, 0.0, 0.02], [0.0, 0.0, 0.195]]
   - name: left_wrist
     link: left_arm_link6
-    radius: 0.062
-    points: [[0.0, 0.0, 0.0], [0.0, 0.0, 0.03]]
+    radius: 0.07
+    points: [[0.0, 0.0, 0.02]]
   - name: left_flange
     link: left_arm_link7
     radius: 0.05
@@ -64,7 +64,7 @@ volumes:
   - name: right_shoulder
     link: right_arm_link1
     radius: 0.075
-    points: [[0.0, 0.0, 0.1]]
+    points: [[0.0, 0.0, 0.06], [0.0, 0.0, 0.2]]
   - name: right_upper_arm_a
     link: right_arm_link2
     radius: 0.07
@@ -83,8 +83,8 @@ volumes:
     points: [[0.0, 0.0, 0.02], [0.0, 0.0, 0.195]]
   - name: right_wrist
     link: right_arm_link6
-    radius: 0.062
-    points: [[0.0, 0.0, 0.0], [0.0, 0.0, 0.03]]
+    radius: 0.07
+    points: [[0.0, 0.0, 0.02]]
   - name: right_flange
     link: right_arm_link7
     radius: 0.05
@@ -117,16 +117,16 @@ volumes:
   # ---- torso (4 volumes, 10 points) ----
   - name: torso_base
     link: torso_link1
-    radius: 0.11
-    points: [[0.0, 0.0, 0.04], [0.0, 0.0, 0.08]]
+    radius: 0.115
+    points: [[0.0, 0.0, 0.02], [0.0, 0.0, 0.1]]
   - name: torso_lower
     link: torso_link2
     radius: 0.095
-    points: [[0.0, 0.0, 0.04], [0.0, 0.0, 0.26]]
+    points: [[0.0, 0.0, 0.03], [0.0, 0.0, 0.27]]
   - name: torso_upper
     link: torso_link3
     radius: 0.095
-    points: [[0.0, 0.0, 0.04], [0.0, 0.0, 0.21]]
+    points: [[0.0, 0.0, 0.03], [0.0, 0.0, 0.22]]
   - name: chest
     link: torso_link4
     radius: 0.1
