@@ -133,10 +133,10 @@ def finger_bases(s):
     """finger: (xyz in palm frame, rpy).  Palm frame: z along the hand, x palm normal (fingers
     flex toward +x), y across the palm; mirrored in y for the right hand."""
     return {
-        "thumb": ((0.02, s * 0.05, 0.06), (0.0, 0.0, 0.0)),
         "index": ((0.0, s * 0.035, PALM_LEN), (0, 0, 0)),
         "middle": ((0.0, 0.0, PALM_LEN), (0, 0, 0)),
         "ring": ((0.0, -s * 0.035, PALM_LEN), (0, 0, 0)),
+        "thumb": ((0.02, s * 0.05, 0.06), (0.0, 0.0, 0.0)),
     }
 
 
@@ -175,9 +175,11 @@ def build():
               comment="chest rigidly on torso_link3 (real Justin: 4th torso joint coupled to the 3rd)")
     add_link("torso_link4", CHEST_MASS, (0, 0, 0.16), box_inertia(CHEST_MASS, 0.20, 0.24, 0.32),
              "chest / shoulder housing 0.20 x 0.24 x 0.32 m")
+    # children of every link are written in alphabetical order of their joint names, so that
+    # the URDF file order and urdfdom's (name-sorted) child order give the same depth-first order
+    build_arm("left")
     build_head()
-    for side in ARM_NAMES:
-        build_arm(side)
+    build_arm("right")
 
 
 # platform_link is fixed to world

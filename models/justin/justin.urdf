@@ -217,40 +217,6 @@
     </inertial>
   </link>
 
-  <!-- ===== Head & neck: pan-tilt unit, position-controlled ===== -->
-  <!-- neck_pan_joint: neck pan, position-controlled -->
-  <joint name="neck_pan_joint" type="revolute">
-    <parent link="torso_link4"/>
-    <child link="neck_link"/>
-    <origin xyz="0.0 0.0 0.32" rpy="0.0 0.0 0.0"/>
-    <axis xyz="0.0 0.0 1.0"/>
-    <limit lower="-1.57" upper="1.57" effort="10.0" velocity="2.0"/>
-  </joint>
-  <!-- neck_link: pan unit, 0.4 kg -->
-  <link name="neck_link">
-    <inertial>
-      <origin xyz="0.0 0.0 0.05" rpy="0 0 0"/>
-      <mass value="0.4"/>
-      <inertia ixx="0.000493333" ixy="0" ixz="0" iyy="0.000493333" iyz="0" izz="0.00032"/>
-    </inertial>
-  </link>
-  <!-- neck_tilt_joint: neck tilt, position-controlled -->
-  <joint name="neck_tilt_joint" type="revolute">
-    <parent link="neck_link"/>
-    <child link="head_link"/>
-    <origin xyz="0.0 0.0 0.1" rpy="0.0 0.0 0.0"/>
-    <axis xyz="0.0 1.0 0.0"/>
-    <limit lower="-0.6" upper="0.8" effort="10.0" velocity="2.0"/>
-  </joint>
-  <!-- head_link: stereo sensor head 0.14 x 0.22 x 0.14 m, 1.5 kg -->
-  <link name="head_link">
-    <inertial>
-      <origin xyz="0.03 0.0 0.07" rpy="0 0 0"/>
-      <mass value="1.5"/>
-      <inertia ixx="0.0085" ixy="0" ixz="0" iyy="0.0049" iyz="0" izz="0.0085"/>
-    </inertial>
-  </link>
-
   <!-- ===== Left arm: 7 DoF LWR-III-like, torque-controlled ===== -->
   <!-- left_arm_joint1: left arm A1 (LWR-III-like), torque-controlled -->
   <joint name="left_arm_joint1" type="revolute">
@@ -378,54 +344,6 @@
       <origin xyz="0.0 0.0 0.055" rpy="0 0 0"/>
       <mass value="1.32"/>
       <inertia ixx="0.002431" ixy="0" ixz="0" iyy="0.001606" iyz="0" izz="0.001375"/>
-    </inertial>
-  </link>
-  <!-- left_hand_thumb_joint1: left hand thumb abduction -->
-  <joint name="left_hand_thumb_joint1" type="revolute">
-    <parent link="left_hand_palm_link"/>
-    <child link="left_hand_thumb_link1"/>
-    <origin xyz="0.02 0.05 0.06" rpy="0.0 0.0 0.0"/>
-    <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="-0.26" upper="0.26" effort="2.0" velocity="3.0"/>
-  </joint>
-  <!-- left_hand_thumb_link1: thumb phalanx 1, 0.03 kg -->
-  <link name="left_hand_thumb_link1">
-    <inertial>
-      <origin xyz="0.0 0.0 0.01" rpy="0 0 0"/>
-      <mass value="0.03"/>
-      <inertia ixx="2.08e-06" ixy="0" ixz="0" iyy="2.08e-06" iyz="0" izz="2.16e-06"/>
-    </inertial>
-  </link>
-  <!-- left_hand_thumb_joint2: left hand thumb flexion -->
-  <joint name="left_hand_thumb_joint2" type="revolute">
-    <parent link="left_hand_thumb_link1"/>
-    <child link="left_hand_thumb_link2"/>
-    <origin xyz="0.0 0.0 0.02" rpy="0.0 0.0 0.0"/>
-    <axis xyz="0.0 1.0 0.0"/>
-    <limit lower="-0.17" upper="1.57" effort="2.0" velocity="3.0"/>
-  </joint>
-  <!-- left_hand_thumb_link2: thumb phalanx 2, 0.05 kg -->
-  <link name="left_hand_thumb_link2">
-    <inertial>
-      <origin xyz="0.0 0.0 0.0275" rpy="0 0 0"/>
-      <mass value="0.05"/>
-      <inertia ixx="1.41167e-05" ixy="0" ixz="0" iyy="1.41167e-05" iyz="0" izz="3.025e-06"/>
-    </inertial>
-  </link>
-  <!-- left_hand_thumb_joint3: left hand thumb flexion -->
-  <joint name="left_hand_thumb_joint3" type="revolute">
-    <parent link="left_hand_thumb_link2"/>
-    <child link="left_hand_thumb_link3"/>
-    <origin xyz="0.0 0.0 0.055" rpy="0.0 0.0 0.0"/>
-    <axis xyz="0.0 1.0 0.0"/>
-    <limit lower="0.0" upper="1.57" effort="1.0" velocity="3.0"/>
-  </joint>
-  <!-- left_hand_thumb_link3: thumb phalanx 3, 0.04 kg -->
-  <link name="left_hand_thumb_link3">
-    <inertial>
-      <origin xyz="0.0 0.0 0.03" rpy="0 0 0"/>
-      <mass value="0.04"/>
-      <inertia ixx="1.3e-05" ixy="0" ixz="0" iyy="1.3e-05" iyz="0" izz="2e-06"/>
     </inertial>
   </link>
   <!-- left_hand_index_joint1: left hand index abduction -->
@@ -572,6 +490,88 @@
       <inertia ixx="1.3e-05" ixy="0" ixz="0" iyy="1.3e-05" iyz="0" izz="2e-06"/>
     </inertial>
   </link>
+  <!-- left_hand_thumb_joint1: left hand thumb abduction -->
+  <joint name="left_hand_thumb_joint1" type="revolute">
+    <parent link="left_hand_palm_link"/>
+    <child link="left_hand_thumb_link1"/>
+    <origin xyz="0.02 0.05 0.06" rpy="0.0 0.0 0.0"/>
+    <axis xyz="1.0 0.0 0.0"/>
+    <limit lower="-0.26" upper="0.26" effort="2.0" velocity="3.0"/>
+  </joint>
+  <!-- left_hand_thumb_link1: thumb phalanx 1, 0.03 kg -->
+  <link name="left_hand_thumb_link1">
+    <inertial>
+      <origin xyz="0.0 0.0 0.01" rpy="0 0 0"/>
+      <mass value="0.03"/>
+      <inertia ixx="2.08e-06" ixy="0" ixz="0" iyy="2.08e-06" iyz="0" izz="2.16e-06"/>
+    </inertial>
+  </link>
+  <!-- left_hand_thumb_joint2: left hand thumb flexion -->
+  <joint name="left_hand_thumb_joint2" type="revolute">
+    <parent link="left_hand_thumb_link1"/>
+    <child link="left_hand_thumb_link2"/>
+    <origin xyz="0.0 0.0 0.02" rpy="0.0 0.0 0.0"/>
+    <axis xyz="0.0 1.0 0.0"/>
+    <limit lower="-0.17" upper="1.57" effort="2.0" velocity="3.0"/>
+  </joint>
+  <!-- left_hand_thumb_link2: thumb phalanx 2, 0.05 kg -->
+  <link name="left_hand_thumb_link2">
+    <inertial>
+      <origin xyz="0.0 0.0 0.0275" rpy="0 0 0"/>
+      <mass value="0.05"/>
+      <inertia ixx="1.41167e-05" ixy="0" ixz="0" iyy="1.41167e-05" iyz="0" izz="3.025e-06"/>
+    </inertial>
+  </link>
+  <!-- left_hand_thumb_joint3: left hand thumb flexion -->
+  <joint name="left_hand_thumb_joint3" type="revolute">
+    <parent link="left_hand_thumb_link2"/>
+    <child link="left_hand_thumb_link3"/>
+    <origin xyz="0.0 0.0 0.055" rpy="0.0 0.0 0.0"/>
+    <axis xyz="0.0 1.0 0.0"/>
+    <limit lower="0.0" upper="1.57" effort="1.0" velocity="3.0"/>
+  </joint>
+  <!-- left_hand_thumb_link3: thumb phalanx 3, 0.04 kg -->
+  <link name="left_hand_thumb_link3">
+    <inertial>
+      <origin xyz="0.0 0.0 0.03" rpy="0 0 0"/>
+      <mass value="0.04"/>
+      <inertia ixx="1.3e-05" ixy="0" ixz="0" iyy="1.3e-05" iyz="0" izz="2e-06"/>
+    </inertial>
+  </link>
+
+  <!-- ===== Head & neck: pan-tilt unit, position-controlled ===== -->
+  <!-- neck_pan_joint: neck pan, position-controlled -->
+  <joint name="neck_pan_joint" type="revolute">
+    <parent link="torso_link4"/>
+    <child link="neck_link"/>
+    <origin xyz="0.0 0.0 0.32" rpy="0.0 0.0 0.0"/>
+    <axis xyz="0.0 0.0 1.0"/>
+    <limit lower="-1.57" upper="1.57" effort="10.0" velocity="2.0"/>
+  </joint>
+  <!-- neck_link: pan unit, 0.4 kg -->
+  <link name="neck_link">
+    <inertial>
+      <origin xyz="0.0 0.0 0.05" rpy="0 0 0"/>
+      <mass value="0.4"/>
+      <inertia ixx="0.000493333" ixy="0" ixz="0" iyy="0.000493333" iyz="0" izz="0.00032"/>
+    </inertial>
+  </link>
+  <!-- neck_tilt_joint: neck tilt, position-controlled -->
+  <joint name="neck_tilt_joint" type="revolute">
+    <parent link="neck_link"/>
+    <child link="head_link"/>
+    <origin xyz="0.0 0.0 0.1" rpy="0.0 0.0 0.0"/>
+    <axis xyz="0.0 1.0 0.0"/>
+    <limit lower="-0.6" upper="0.8" effort="10.0" velocity="2.0"/>
+  </joint>
+  <!-- head_link: stereo sensor head 0.14 x 0.22 x 0.14 m, 1.5 kg -->
+  <link name="head_link">
+    <inertial>
+      <origin xyz="0.03 0.0 0.07" rpy="0 0 0"/>
+      <mass value="1.5"/>
+      <inertia ixx="0.0085" ixy="0" ixz="0" iyy="0.0049" iyz="0" izz="0.0085"/>
+    </inertial>
+  </link>
 
   <!-- ===== Right arm: 7 DoF LWR-III-like, torque-controlled ===== -->
   <!-- right_arm_joint1: right arm A1 (LWR-III-like), torque-controlled -->
@@ -700,54 +700,6 @@
       <origin xyz="0.0 0.0 0.055" rpy="0 0 0"/>
       <mass value="1.32"/>
       <inertia ixx="0.002431" ixy="0" ixz="0" iyy="0.001606" iyz="0" izz="0.001375"/>
-    </inertial>
-  </link>
-  <!-- right_hand_thumb_joint1: right hand thumb abduction -->
-  <joint name="right_hand_thumb_joint1" type="revolute">
-    <parent link="right_hand_palm_link"/>
-    <child link="right_hand_thumb_link1"/>
-    <origin xyz="0.02 -0.05 0.06" rpy="0.0 0.0 0.0"/>
-    <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="-0.26" upper="0.26" effort="2.0" velocity="3.0"/>
-  </joint>
-  <!-- right_hand_thumb_link1: thumb phalanx 1, 0.03 kg -->
-  <link name="right_hand_thumb_link1">
-    <inertial>
-      <origin xyz="0.0 0.0 0.01" rpy="0 0 0"/>
-      <mass value="0.03"/>
-      <inertia ixx="2.08e-06" ixy="0" ixz="0" iyy="2.08e-06" iyz="0" izz="2.16e-06"/>
-    </inertial>
-  </link>
-  <!-- right_hand_thumb_joint2: right hand thumb flexion -->
-  <joint name="right_hand_thumb_joint2" type="revolute">
-    <parent link="right_hand_thumb_link1"/>
-    <child link="right_hand_thumb_link2"/>
-    <origin xyz="0.0 0.0 0.02" rpy="0.0 0.0 0.0"/>
-    <axis xyz="0.0 1.0 0.0"/>
-    <limit lower="-0.17" upper="1.57" effort="2.0" velocity="3.0"/>
-  </joint>
-  <!-- right_hand_thumb_link2: thumb phalanx 2, 0.05 kg -->
-  <link name="right_hand_thumb_link2">
-    <inertial>
-      <origin xyz="0.0 0.0 0.0275" rpy="0 0 0"/>
-      <mass value="0.05"/>
-      <inertia ixx="1.41167e-05" ixy="0" ixz="0" iyy="1.41167e-05" iyz="0" izz="3.025e-06"/>
-    </inertial>
-  </link>
-  <!-- right_hand_thumb_joint3: right hand thumb flexion -->
-  <joint name="right_hand_thumb_joint3" type="revolute">
-    <parent link="right_hand_thumb_link2"/>
-    <child link="right_hand_thumb_link3"/>
-    <origin xyz="0.0 0.0 0.055" rpy="0.0 0.0 0.0"/>
-    <axis xyz="0.0 1.0 0.0"/>
-    <limit lower="0.0" upper="1.57" effort="1.0" velocity="3.0"/>
-  </joint>
-  <!-- right_hand_thumb_link3: thumb phalanx 3, 0.04 kg -->
-  <link name="right_hand_thumb_link3">
-    <inertial>
-      <origin xyz="0.0 0.0 0.03" rpy="0 0 0"/>
-      <mass value="0.04"/>
-      <inertia ixx="1.3e-05" ixy="0" ixz="0" iyy="1.3e-05" iyz="0" izz="2e-06"/>
     </inertial>
   </link>
   <!-- right_hand_index_joint1: right hand index abduction -->
@@ -888,6 +840,54 @@
   </joint>
   <!-- right_hand_ring_link3: ring phalanx 3, 0.04 kg -->
   <link name="right_hand_ring_link3">
+    <inertial>
+      <origin xyz="0.0 0.0 0.03" rpy="0 0 0"/>
+      <mass value="0.04"/>
+      <inertia ixx="1.3e-05" ixy="0" ixz="0" iyy="1.3e-05" iyz="0" izz="2e-06"/>
+    </inertial>
+  </link>
+  <!-- right_hand_thumb_joint1: right hand thumb abduction -->
+  <joint name="right_hand_thumb_joint1" type="revolute">
+    <parent link="right_hand_palm_link"/>
+    <child link="right_hand_thumb_link1"/>
+    <origin xyz="0.02 -0.05 0.06" rpy="0.0 0.0 0.0"/>
+    <axis xyz="1.0 0.0 0.0"/>
+    <limit lower="-0.26" upper="0.26" effort="2.0" velocity="3.0"/>
+  </joint>
+  <!-- right_hand_thumb_link1: thumb phalanx 1, 0.03 kg -->
+  <link name="right_hand_thumb_link1">
+    <inertial>
+      <origin xyz="0.0 0.0 0.01" rpy="0 0 0"/>
+      <mass value="0.03"/>
+      <inertia ixx="2.08e-06" ixy="0" ixz="0" iyy="2.08e-06" iyz="0" izz="2.16e-06"/>
+    </inertial>
+  </link>
+  <!-- right_hand_thumb_joint2: right hand thumb flexion -->
+  <joint name="right_hand_thumb_joint2" type="revolute">
+    <parent link="right_hand_thumb_link1"/>
+    <child link="right_hand_thumb_link2"/>
+    <origin xyz="0.0 0.0 0.02" rpy="0.0 0.0 0.0"/>
+    <axis xyz="0.0 1.0 0.0"/>
+    <limit lower="-0.17" upper="1.57" effort="2.0" velocity="3.0"/>
+  </joint>
+  <!-- right_hand_thumb_link2: thumb phalanx 2, 0.05 kg -->
+  <link name="right_hand_thumb_link2">
+    <inertial>
+      <origin xyz="0.0 0.0 0.0275" rpy="0 0 0"/>
+      <mass value="0.05"/>
+      <inertia ixx="1.41167e-05" ixy="0" ixz="0" iyy="1.41167e-05" iyz="0" izz="3.025e-06"/>
+    </inertial>
+  </link>
+  <!-- right_hand_thumb_joint3: right hand thumb flexion -->
+  <joint name="right_hand_thumb_joint3" type="revolute">
+    <parent link="right_hand_thumb_link2"/>
+    <child link="right_hand_thumb_link3"/>
+    <origin xyz="0.0 0.0 0.055" rpy="0.0 0.0 0.0"/>
+    <axis xyz="0.0 1.0 0.0"/>
+    <limit lower="0.0" upper="1.57" effort="1.0" velocity="3.0"/>
+  </joint>
+  <!-- right_hand_thumb_link3: thumb phalanx 3, 0.04 kg -->
+  <link name="right_hand_thumb_link3">
     <inertial>
       <origin xyz="0.0 0.0 0.03" rpy="0 0 0"/>
       <mass value="0.04"/>
