@@ -47,7 +47,10 @@ void readSrdf(const std::filesystem::path& file, Model& model) {
     c.q = Eigen::VectorXd::Zero(model.dof());
     for (auto* j = e->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
       const std::string name = attribute(j, "name");
-      const auto ji = model.findJoint(name);
+      auto ji = model.findJoint(name);
+      // example-robot-data's SRDFs qualify joints with the robot name: "baxter/head_pan".
+      const std::string qualifier = model.name + "/";
+      if (!ji && name.rfind(qualifier, 0) == 0) ji = model.findJoint(name.substr(qualifier.size()));
       if (!ji) throw ModelError(at(j) + "group_state '" + c.name + "': unknown joint '" + name + "' (not in the URDF)");
       const Joint& joint = model.kinematics.joints[*ji];
       if (joint.type == JointType::kFixed) continue;  // MoveIt lists fixed joints in some files

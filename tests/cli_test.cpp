@@ -34,7 +34,7 @@ std::string model(const std::string& name) { return (sca::test::modelsDir() / na
 TEST(Cli, HelpOnEverySubcommand) {
   const CliRun top = run("--help");
   EXPECT_EQ(top.status, 0);
-  for (const std::string cmd : {"info", "pose"}) {
+  for (const std::string cmd : {"info", "pose", "dynamics"}) {
     EXPECT_NE(top.out.find(cmd), std::string::npos) << top.out;
     const CliRun r = run(cmd + " --help");
     EXPECT_EQ(r.status, 0) << cmd;
@@ -74,6 +74,18 @@ TEST(Cli, PoseJsonListsWorldPoints) {
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_EQ(r.out.rfind("{\"volumes\":[{\"name\":\"panda_link0\",\"link\":\"panda_link0\",\"radius\":", 0), 0u) << r.out;
   EXPECT_NE(r.out.find("\"points_world\":[["), std::string::npos);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Cli, DynamicsJsonHasMassMatrixRowsAndGravity) {
+  const CliRun r = run("dynamics " + model("panda") + " --config default --backend reference --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("\"M\":[["), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"g\":["), std::string::npos) << r.out;
+  EXPECT_EQ(run("dynamics " + model("panda") + " --backend nosuch").status, 2);
 }
 
 }  // namespace
