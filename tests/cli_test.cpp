@@ -34,7 +34,7 @@ std::string model(const std::string& name) { return (sca::test::modelsDir() / na
 TEST(Cli, HelpOnEverySubcommand) {
   const CliRun top = run("--help");
   EXPECT_EQ(top.status, 0);
-  for (const std::string cmd : {"info", "pose", "dynamics"}) {
+  for (const std::string cmd : {"info", "pose", "dynamics", "distance"}) {
     EXPECT_NE(top.out.find(cmd), std::string::npos) << top.out;
     const CliRun r = run(cmd + " --help");
     EXPECT_EQ(r.status, 0) << cmd;
@@ -86,6 +86,27 @@ TEST(Cli, DynamicsJsonHasMassMatrixRowsAndGravity) {
   EXPECT_NE(r.out.find("\"M\":[["), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"g\":["), std::string::npos) << r.out;
   EXPECT_EQ(run("dynamics " + model("panda") + " --backend nosuch").status, 2);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Cli, DistanceListsTheNpClosestPairsAscending) {
+  const CliRun r = run("distance " + model("justin") + " --config arms_crossed --backend reference --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(r.out.rfind("{\"backend\":\"reference\",\"pairs\":[{\"volume_a\":", 0), 0u) << r.out;
+  // n_p = 25 pairs, each with both volumes, both links, the distance and two points.
+  std::size_t pairs = 0;
+  for (std::size_t at = r.out.find("\"volume_a\""); at != std::string::npos; at = r.out.find("\"volume_a\"", at + 1)) ++pairs;
+  EXPECT_EQ(pairs, 25u);
+  for (const char* key : {"\"volume_b\"", "\"link_a\"", "\"link_b\"", "\"distance\"", "\"point_a\":[", "\"point_b\":["})
+    EXPECT_NE(r.out.find(key), std::string::npos) << key;
+  const CliRun all = run("distance " + model("justin") + " --config arms_crossed --all --json");
+  std::size_t all_pairs = 0;
+  for (std::size_t at = all.out.find("\"volume_a\""); at != std::string::npos; at = all.out.find("\"volume_a\"", at + 1)) ++all_pairs;
+  EXPECT_EQ(all_pairs, 302u);
+  EXPECT_EQ(run("distance " + model("justin") + " --backend nosuch").status, 2);
 }
 
 }  // namespace
