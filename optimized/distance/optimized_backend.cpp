@@ -1,0 +1,93 @@
+// The optimized distance backend: SoA points, vectorized (2), closed forms and lean GJK (3)-(5).
+#include "optimized/distance/optimized_backend.hpp"
+
+#include <memory>
+
+#include "src/registry.hpp"
+
+namespace sca::optimized {
+
+static_assert(sizeof(Eigen::Isometry3d) == 16 * sizeof(double), "Isometry3d stores a 4x4 column-major matrix");
+
+OptimizedDistanceBackend::OptimizedDistanceBackend(const Model& model)
+    : link_count_(model.kinematics.links.size()), transform_(selectTransformKernel()) {
+  std::vector<std::int32_t> first(model.volumes.size());
+  for (std::size_t v = 0; v < model.volumes.size(); ++v) {
+    const CollisionVolume& vol = model.volumes[v];
+    first[v] = static_cast<std::int32_t>(x_L_.size());
+    for (const Eigen::Vector3d& p : vol.p_L) {
+      x_L_.push_back(p.x());
+      y_L_.push_back(p.y());
+      z_L_.push_back(p.z());
+      pose_offset_.push_back(16 * vol.link);
+    }
+  }
+  while (x_L_.size() % 4 != 0) {  // padding for the 4-wide kernel: the root's pose, point 0
+    x_L_.push_back(0.0);
+    y_L_.push_back(0.0);
+    z_L_.push_back(0.0);
+    pose_offset_.push_back(0);
+  }
+  x_W_.resize(x_L_.size());
+  y_W_.resize(x_L_.size());
+  z_W_.resize(x_L_.size());
+  for (std::size_t k = 0; k < model.checked_pairs.size(); ++k) {
+    const VolumePair& vp = model.checked_pairs[k];
+    const CollisionVolume& a = model.volumes[vp.a];
+    const CollisionVolume& b = model.volumes[vp.b];
+    const PairRecord rec{static_cast<std::int32_t>(k), first[vp.a], first[vp.b],
+                         static_cast<std::int32_t>(a.p_L.size()), static_cast<std::int32_t>(b.p_L.size()),
+                         a.radius, b.radius};
+    if (rec.n_a == 1 && rec.n_b == 1) pp_.push_back(rec);
+    else if ((rec.n_a == 1 && rec.n_b == 2) || (rec.n_a == 2 && rec.n_b == 1)) ps_.push_back(rec);
+    else if (rec.n_a == 2 && rec.n_b == 2) ss_.push_back(rec);
+    else hull_.push_back(rec);
+  }
+}
+
+void OptimizedDistanceBackend::write(const PairRecord& p, const CoreResult& core, PairDistance& out) {
+  const SsvResult r = finishSsv(hull(p.off_a, p.n_a), p.r_a, hull(p.off_b, p.n_b), p.r_b, core, epa_);
+  out.distance = r.distance;
+  out.p_W_a = {r.p_a.x, r.p_a.y, r.p_a.z};
+  out.p_W_b = {r.p_b.x, r.p_b.y, r.p_b.z};
+  out.e_W = {r.e.x, r.e.y, r.e.z};
+  out.status = r.status == QueryStatus::kSeparated     ? DistanceStatus::kSeparated
+               : r.status == QueryStatus::kPenetrating ? DistanceStatus::kPenetrating
+                                                       : DistanceStatus::kNotConverged;
+}
+
+void OptimizedDistanceBackend::computeDistances(std::span<const Eigen::Isometry3d> X_WL,
+                                                std::span<PairDistance> out) {
+  const PointsSoA p_L{x_L_.data(), y_L_.data(), z_L_.data(), pose_offset_.data(), x_L_.size()};
+  transform_(p_L, X_WL.data()->data(), x_W_.data(), y_W_.data(), z_W_.data());  // (2)
+
+  auto separatedOrPenetrating = [](V3 p_a, V3 p_b) {
+    const double d = std::sqrt(norm2(p_b - p_a));
+    return CoreResult{p_a, p_b, d, !(d > kIntersectTol), true};
+  };
+  for (const PairRecord& p : pp_)
+    write(p, separatedOrPenetrating(point(p.off_a), point(p.off_b)), out[p.out]);
+  for (const PairRecord& p : ps_) {
+    if (p.n_a == 1) {
+      const V3 x = point(p.off_a);
+      write(p, separatedOrPenetrating(x, closestPointSegment(point(p.off_b), point(p.off_b + 1), x)), out[p.out]);
+    } else {
+      const V3 x = point(p.off_b);
+      write(p, separatedOrPenetrating(closestPointSegment(point(p.off_a), point(p.off_a + 1), x), x), out[p.out]);
+    }
+  }
+  for (const PairRecord& p : ss_) {
+    V3 c_a, c_b;
+    closestSegmentSegment(point(p.off_a), point(p.off_a + 1), point(p.off_b), point(p.off_b + 1), c_a, c_b);
+    write(p, separatedOrPenetrating(c_a, c_b), out[p.out]);
+  }
+  for (const PairRecord& p : hull_) write(p, gjkCores(hull(p.off_a, p.n_a), hull(p.off_b, p.n_b)), out[p.out]);
+}
+
+namespace {
+const detail::DistanceRegistry::Registrar kRegistrar{
+    "optimized", "SoA points, AVX2 transform, closed-form sphere/capsule cores, lean GJK + EPA",
+    [](const Model& m) { return std::make_unique<OptimizedDistanceBackend>(m); }};
+}  // namespace
+
+}  // namespace sca::optimized
