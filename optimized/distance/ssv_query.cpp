@@ -321,7 +321,9 @@ class Epa {
     ws_.horizon_count = 0;
     for (int f = 0; f < ws_.face_count; ++f) {
       EpaStorage::Face& face = ws_.faces[f];
-      if (!face.alive || !(dot(face.n, z - ws_.vertices[face.v[0]].z) > 0.0)) continue;
+      // Visible only beyond the plane by more than kEpaAbsTol (as the reference): a face coplanar
+      // with w must stay, or the cone over its edges folds over it.
+      if (!face.alive || !(dot(face.n, z - ws_.vertices[face.v[0]].z) > kEpaAbsTol)) continue;
       face.alive = false;
       for (int e = 0; e < 3; ++e)
         if (!addHorizonEdge(face.v[e], face.v[(e + 1) % 3])) return false;
