@@ -64,8 +64,10 @@ struct PairReport {
   double distance = 0.0;          ///< d_ij [m]
   double force = 0.0;             ///< repulsive force applied, F_rep (15) or F_max [N]
   double damping = 0.0;           ///< relative-mode damping coefficient of D* (28) [N s/m]
-  double reflected_mass_a = 0.0;  ///< M_d,i (25) [kg]
-  double reflected_mass_b = 0.0;  ///< M_d,j [kg]
+  /// M_d,i (25) [kg]. 0 stands for an immovable point (J_i = 0, e.g. a volume on a link without
+  /// DoF: M_d = infinity), since no output is ever non-finite.
+  double reflected_mass_a = 0.0;
+  double reflected_mass_b = 0.0;  ///< M_d,j [kg], same convention
   double d_dot_a = 0.0, d_dot_b = 0.0;  ///< contact-point speeds along e (23) [m/s]
   double e_pair = 0.0;            ///< kinetic energy in the approach (33) [J]
   double d_ke = 0.0;              ///< kinetic-energy distance (36) [m]

@@ -1,0 +1,222 @@
+// The reference control cycle, Pipeline "reference". See reference_pipeline.hpp.
+#include "reference/controller/reference_pipeline.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <span>
+
+#include "reference/controller/avoidance.hpp"
+#include "sca/kinematics.hpp"
+#include "src/registry.hpp"
+
+namespace sca::reference {
+
+ReferencePipeline::ReferencePipeline(const Model& model, const PipelineOptions& options)
+    : model_(model) {
+  distance_ = makeDistanceBackend(options.distance_backend, model_);
+  dynamics_ = makeDynamicsBackend(options.dynamics_backend, model_);
+  torque_dofs_ = model_.torqueDofs();
+  position_dofs_ = model_.positionDofs();
+  n_p_ = std::min<std::size_t>(static_cast<std::size_t>(std::max(model_.params.n_p, 0)),
+                               model_.checked_pairs.size());
+  const Eigen::Index n = model_.dof();
+  const auto n_pc = static_cast<Eigen::Index>(position_dofs_.size());
+  X_WL_.assign(model_.kinematics.links.size(), Eigen::Isometry3d::Identity());
+  all_pairs_.assign(model_.checked_pairs.size(), PairDistance{});
+  M_ = Eigen::MatrixXd::Zero(n, n);
+  llt_ = Eigen::LLT<Eigen::MatrixXd>(n);
+  llt_.compute(Eigen::MatrixXd::Identity(n, n));  // sizes the factor's storage
+  g_ = Eigen::VectorXd::Zero(n);
+  g_last_ = Eigen::VectorXd::Zero(n);
+  J_x_a_ = Eigen::Matrix3Xd::Zero(3, n);
+  J_x_b_ = Eigen::Matrix3Xd::Zero(3, n);
+  J_a_ = J_b_ = Minv_J_a_ = Minv_J_b_ = tau_coll_ = Eigen::VectorXd::Zero(n);
+  e_pc_ = e_dot_pc_ = q_r_hold_ = q_d_last_ = Eigen::VectorXd::Zero(n_pc);
+}
+
+CycleOutput ReferencePipeline::makeOutput() const {
+  CycleOutput out;
+  out.tau_coll = Eigen::VectorXd::Zero(model_.dof());
+  out.tau_cmd = Eigen::VectorXd::Zero(model_.dof());
+  out.q_d = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(position_dofs_.size()));
+  out.pairs.assign(n_p_, PairReport{});
+  out.contacts.assign(n_p_, ContactPair{});
+  return out;
+}
+
+void ReferencePipeline::reset() {
+  brakes_latched_ = false;
+  have_hold_ = false;
+  e_pc_.setZero();
+  e_dot_pc_.setZero();
+}
+
+bool ReferencePipeline::outputSized(const CycleOutput& out) const {
+  const auto n = static_cast<Eigen::Index>(model_.dof());
+  return out.tau_coll.size() == n && out.tau_cmd.size() == n &&
+         out.q_d.size() == static_cast<Eigen::Index>(position_dofs_.size()) &&
+         out.pairs.size() >= n_p_ && out.contacts.size() >= n_p_;
+}
+
+CycleMode ReferencePipeline::engageBrakes(StopReason reason, CycleOutput& out) {
+  brakes_latched_ = true;
+  out.mode = CycleMode::kBrakesEngaged;
+  out.reason = reason;
+  if (!outputSized(out)) return out.mode;  // nothing else can be written without allocating
+  // With brakes engaged the commanded torques are gravity compensation only (32); position-
+  // controlled joints hold their last commanded q_d. g_last_ is the last finite g (0 before).
+  out.tau_cmd.setZero();
+  for (const std::int32_t i : torque_dofs_) out.tau_cmd[i] = g_last_[i];
+  out.q_d = q_d_last_;
+  if (!out.tau_coll.allFinite()) out.tau_coll.setZero();
+  e_dot_pc_.setZero();
+  return out.mode;
+}
+
+CycleMode ReferencePipeline::step(const CycleInput& in, CycleOutput& out) {
+  const AvoidanceParameters& p = model_.params;
+  const auto n = static_cast<Eigen::Index>(model_.dof());
+  const auto n_pc = static_cast<Eigen::Index>(position_dofs_.size());
+  out.n_pairs = 0;
+
+  // ---- validate inputs: sizes, then finiteness. Never throw, never a NaN out.
+  if (!outputSized(out) || in.q.size() != n || in.qd.size() != n ||
+      (in.q_r.size() != 0 && in.q_r.size() != n_pc)) {
+    if (outputSized(out)) out.tau_coll.setZero();
+    return engageBrakes(StopReason::kSizeMismatch, out);
+  }
+  out.tau_coll.setZero();
+  if (!in.q.allFinite() || !in.qd.allFinite() || !in.q_r.allFinite())
+    return engageBrakes(StopReason::kNonFiniteInput, out);
+
+  // ---- steps 1-5: link poses (2), distances (3)-(5), the n_p closest pairs (6)-(9).
+  computeLinkPoses(model_, in.q, X_WL_);
+  distance_->computeDistances(X_WL_, all_pairs_);
+  const std::size_t n_pairs = selectClosestPairs(model_, all_pairs_, X_WL_, n_p_,
+                                                 std::span<ContactPair>(out.contacts.data(), n_p_));
+  out.n_pairs = n_pairs;
+
+  // ---- step 7: dynamics at q; M = L L^T for every M^-1 product below.
+  dynamics_->setConfiguration(in.q);
+  dynamics_->massMatrix(M_);
+  dynamics_->gravityTorques(g_);
+  if (g_.allFinite()) g_last_ = g_;
+  if (!M_.allFinite() || !g_.allFinite()) return engageBrakes(StopReason::kNumericalFailure, out);
+  llt_.compute(M_);
+  if (llt_.info() != Eigen::Success) return engageBrakes(StopReason::kNumericalFailure, out);
+
+  // ---- steps 6, 8, 9, 12 per pair.
+  StopReason stop = StopReason::kNone;
+  bool any_max_force = false;
+  tau_coll_.setZero();
+  for (std::size_t k = 0; k < n_pairs; ++k) {
+    const ContactPair& c = out.contacts[k];
+    PairReport& r = out.pairs[k];
+    r = PairReport{};
+    r.volume_a = c.volume_a;
+    r.volume_b = c.volume_b;
+    const double d = c.world.distance;
+    const Eigen::Vector3d& e = c.world.e_W;  // (21), from x_i to x_j
+    r.distance = d;
+    if (!std::isfinite(d) || !e.allFinite()) {
+      stop = StopReason::kNumericalFailure;
+      continue;
+    }
+    const FieldParameters field{p.d_start, std::min(model_.volumes[c.volume_a].F_max,
+                                                    model_.volumes[c.volume_b].F_max)};
+
+    // (19), (23): J_i = e^T J_x,i at x_i^i on link a, J_j = e^T J_x,j at x_j^j on link b.
+    dynamics_->pointJacobian(c.link_a, c.p_La_a, J_x_a_);
+    dynamics_->pointJacobian(c.link_b, c.p_Lb_b, J_x_b_);
+    J_a_.noalias() = J_x_a_.transpose() * e;
+    J_b_.noalias() = J_x_b_.transpose() * e;
+    const double d_dot_a = J_a_.dot(in.qd);  // (23)
+    const double d_dot_b = J_b_.dot(in.qd);
+    r.d_dot_a = d_dot_a;
+    r.d_dot_b = d_dot_b;
+
+    // (25): inverse reflected masses J M^-1 J^T through the LLT solve, never an explicit
+    // inverse. A point on a link without DoF (J = 0) gives 0: M_d = infinity, immovable.
+    Minv_J_a_ = J_a_;
+    llt_.solveInPlace(Minv_J_a_);
+    Minv_J_b_ = J_b_;
+    llt_.solveInPlace(Minv_J_b_);
+    const double inv_m_a = std::max(J_a_.dot(Minv_J_a_), 0.0);
+    const double inv_m_b = std::max(J_b_.dot(Minv_J_b_), 0.0);
+    // Reported M_d = 0 stands for "immovable" (M_d = infinity; no non-finite output).
+    r.reflected_mass_a = inv_m_a > 0.0 && std::isfinite(1.0 / inv_m_a) ? 1.0 / inv_m_a : 0.0;
+    r.reflected_mass_b = inv_m_b > 0.0 && std::isfinite(1.0 / inv_m_b) ? 1.0 / inv_m_b : 0.0;
+    // (17) drops J_i M^-1 J_j^T; the coupled variant keeps it (DESIGN.md).
+    const double inv_m_ab = p.coupled_reflected_mass ? J_a_.dot(Minv_J_b_) : 0.0;
+    const double m_rel = relativeModeMass(inv_m_a, inv_m_b, inv_m_ab);
+
+    // (33)-(36) and the overshoot model, then the reconstructed (37).
+    r.e_pair = pairKineticEnergy(d_dot_a, d_dot_b, inv_m_a, inv_m_b);
+    r.d_ke = kineticEnergyDistance(r.e_pair, field);
+    r.d_os = overshootDistance(d_dot_a, d_dot_b, p.d_os);
+    r.action = emergencyAction(d, isApproaching(d_dot_a, d_dot_b), r.d_ke, r.d_os, p.d_geom, p.d_start);
+    if (r.action == PairAction::kBrakeGeometric && stop == StopReason::kNone)
+      stop = StopReason::kGeometricDistance;
+    if (r.action == PairAction::kBrakeOvershoot && stop == StopReason::kNone)
+      stop = StopReason::kOvershootDistance;
+    if (r.action == PairAction::kMaxForce) any_max_force = true;
+
+    // (15) or F_max (37.3); damping (28) with the local stiffness (27) at the actual distance,
+    // kept in the F_max case as well.
+    r.force = r.action == PairAction::kMaxForce ? field.F_max : repulsiveForce(d, field);
+    r.damping = relativeModeDamping(localStiffness(d, field), m_rel, p.zeta_2);
+    // (29) with D* = c w w^T:
+    //   [J_i; J_j]^T ([-F; F] - D* [d_dot_i; d_dot_j]) = (J_j - J_i)^T (F - c (d_dot_j - d_dot_i)).
+    const double s = r.force - r.damping * (d_dot_b - d_dot_a);
+    if (s != 0.0) tau_coll_.noalias() += s * (J_b_ - J_a_);
+  }
+  if (!tau_coll_.allFinite()) return engageBrakes(StopReason::kNumericalFailure, out);
+  out.tau_coll = tau_coll_;
+  if (stop != StopReason::kNone) return engageBrakes(stop, out);
+  if (brakes_latched_) return engageBrakes(StopReason::kLatched, out);
+
+  // ---- steps 10, 11: split (30); admittance (31) for the position-controlled joints;
+  // tau_cmd (32) = tau_tc + g for the torque-controlled ones.
+  if (!have_hold_) {
+    for (Eigen::Index k = 0; k < n_pc; ++k) q_r_hold_[k] = in.q[position_dofs_[k]];
+    have_hold_ = true;
+  }
+  const double dt = p.cycle_period;
+  const double K_pc = p.admittance.stiffness;
+  for (Eigen::Index k = 0; k < n_pc; ++k) {
+    const std::int32_t i = position_dofs_[k];
+    const double m = M_(i, i);                                     // M_pc: diagonal of M
+    const double D_pc = 2.0 * p.admittance.damping_ratio * std::sqrt(K_pc * m);
+    // Backward (implicit) Euler on m e'' + D e' + K e = tau_pc, e = q_d - q_r: unconditionally
+    // stable for any K/m at the cycle period (small neck inertias, stiff gains), slightly
+    // over-damped, which is the safe side for a safety admittance.
+    const double tau_pc = tau_coll_[i];
+    e_dot_pc_[k] = (m * e_dot_pc_[k] + dt * (tau_pc - K_pc * e_pc_[k])) / (m + dt * D_pc + dt * dt * K_pc);
+    e_pc_[k] += dt * e_dot_pc_[k];
+    const double q_r = in.q_r.size() == n_pc ? in.q_r[k] : q_r_hold_[k];
+    out.q_d[k] = q_r + e_pc_[k];
+  }
+  if (!out.q_d.allFinite()) {
+    e_pc_.setZero();
+    e_dot_pc_.setZero();
+    return engageBrakes(StopReason::kNumericalFailure, out);
+  }
+  q_d_last_ = out.q_d;
+  out.tau_cmd.setZero();
+  for (const std::int32_t i : torque_dofs_) out.tau_cmd[i] = tau_coll_[i] + g_[i];  // (32)
+  out.mode = any_max_force ? CycleMode::kMaxForce : CycleMode::kNormal;
+  out.reason = StopReason::kNone;
+  return out.mode;
+}
+
+namespace {
+const detail::PipelineRegistry::Registrar kReg{
+    "reference",
+    "clear, equation-cited cycle: fields (15), double-diagonalization damping (28) in closed form, "
+    "admittance (31) by backward Euler, reconstructed emergency logic (37); allocation-free",
+    [](const Model& m, const PipelineOptions& o) -> std::unique_ptr<Pipeline> {
+      return std::make_unique<ReferencePipeline>(m, o);
+    }};
+}  // namespace
+
+}  // namespace sca::reference
