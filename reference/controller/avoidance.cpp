@@ -92,6 +92,7 @@ double storedEnergy(double d, const FieldParameters& field) {
 double kineticEnergyDistance(double e_pair, const FieldParameters& field) {
   const double e_max = field.F_max * field.d_start / 3.0;  // E_rep(0)
   if (!(e_pair <= e_max)) return field.d_start;            // (36), second case (and NaN)
+  if (e_pair <= 0.0) return 0.0;                           // nothing to absorb (exact, no cbrt)
   const double ds = field.d_start;
   const double cube = ds * ds * ds - 3.0 * ds * ds * std::max(e_pair, 0.0) / field.F_max;
   return std::clamp(ds - std::cbrt(std::max(cube, 0.0)), 0.0, ds);  // (36), closed-form inverse

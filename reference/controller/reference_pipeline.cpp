@@ -10,6 +10,10 @@
 #include "src/registry.hpp"
 
 namespace sca::reference {
+namespace {
+/// Inverse reflected mass J M^-1 J^T below which a contact point counts as immovable [1/kg].
+constexpr double kImmovableInverseMass = 1e-12;
+}  // namespace
 
 ReferencePipeline::ReferencePipeline(const Model& model, const PipelineOptions& options)
     : model_(model) {
@@ -141,13 +145,18 @@ CycleMode ReferencePipeline::step(const CycleInput& in, CycleOutput& out) {
     llt_.solveInPlace(Minv_J_a_);
     Minv_J_b_ = J_b_;
     llt_.solveInPlace(Minv_J_b_);
-    const double inv_m_a = std::max(J_a_.dot(Minv_J_a_), 0.0);
-    const double inv_m_b = std::max(J_b_.dot(Minv_J_b_), 0.0);
+    // Below kImmovableInverseMass (M_d > 1e12 kg: a contact point on, or within round-off of, the
+    // axis of the only joints that move it) the point counts as immovable, so that round-off in
+    // J does not show up as absurd masses; the torque such a point receives is ~|J| and vanishes.
+    const auto immovableIfTiny = [](double inv_m) { return inv_m > kImmovableInverseMass ? inv_m : 0.0; };
+    const double inv_m_a = immovableIfTiny(J_a_.dot(Minv_J_a_));
+    const double inv_m_b = immovableIfTiny(J_b_.dot(Minv_J_b_));
     // Reported M_d = 0 stands for "immovable" (M_d = infinity; no non-finite output).
-    r.reflected_mass_a = inv_m_a > 0.0 && std::isfinite(1.0 / inv_m_a) ? 1.0 / inv_m_a : 0.0;
-    r.reflected_mass_b = inv_m_b > 0.0 && std::isfinite(1.0 / inv_m_b) ? 1.0 / inv_m_b : 0.0;
+    r.reflected_mass_a = inv_m_a > 0.0 ? 1.0 / inv_m_a : 0.0;
+    r.reflected_mass_b = inv_m_b > 0.0 ? 1.0 / inv_m_b : 0.0;
     // (17) drops J_i M^-1 J_j^T; the coupled variant keeps it (DESIGN.md).
-    const double inv_m_ab = p.coupled_reflected_mass ? J_a_.dot(Minv_J_b_) : 0.0;
+    const double inv_m_ab =
+        p.coupled_reflected_mass && inv_m_a > 0.0 && inv_m_b > 0.0 ? J_a_.dot(Minv_J_b_) : 0.0;
     const double m_rel = relativeModeMass(inv_m_a, inv_m_b, inv_m_ab);
 
     // (33)-(36) and the overshoot model, then the reconstructed (37).
