@@ -26,20 +26,24 @@ TEST(ControllerMath, PotentialAndForceValues) {
   EXPECT_EQ(repulsiveForce(0.2, kField), 0.0);
   EXPECT_EQ(localStiffness(0.2, kField), 0.0);
   EXPECT_DOUBLE_EQ(localStiffness(0.0, kField), 2.0 * kField.F_max / kField.d_start);
-  // Overlap: clamped at the d = 0 values.
+  // Overlap: force clamped at F_max, potential its linear extension, stiffness held at k(0).
   EXPECT_DOUBLE_EQ(repulsiveForce(-0.05, kField), kField.F_max);
+  EXPECT_DOUBLE_EQ(repulsivePotential(-0.05, kField), kField.F_max * kField.d_start / 3.0 + 0.05 * kField.F_max);
   EXPECT_DOUBLE_EQ(localStiffness(-0.05, kField), localStiffness(0.0, kField));
 }
 
-// F = -dE/dd (15) and k = dF/dd... = d^2E/dd^2 (27), by central differences; tolerance 1e-6
-// relative (h = 1e-6 m, truncation O(h^2) on a cubic).
+// F = -dE/dd (15) (also on the linear extension d < 0) and k = -dF/dd = d^2E/dd^2 (27) for
+// d > 0, by central differences; tolerance 1e-6 relative (h = 1e-6 m, truncation O(h^2)).
 TEST(ControllerMath, ForceAndStiffnessAreDerivativesOfThePotential) {
   const double h = 1e-6;
-  for (double d = 0.001; d < 0.149; d += 0.003) {
+  for (double d = -0.05; d < 0.149; d += 0.003) {
+    if (std::abs(d) < 2e-6) continue;  // the kink of k at 0
     const double F_fd = -(repulsivePotential(d + h, kField) - repulsivePotential(d - h, kField)) / (2 * h);
     const double k_fd = -(repulsiveForce(d + h, kField) - repulsiveForce(d - h, kField)) / (2 * h);
     EXPECT_NEAR(repulsiveForce(d, kField), F_fd, 1e-6 * kField.F_max) << "d=" << d;
-    EXPECT_NEAR(localStiffness(d, kField), k_fd, 1e-6 * localStiffness(0, kField)) << "d=" << d;
+    if (d > 0) {
+      EXPECT_NEAR(localStiffness(d, kField), k_fd, 1e-6 * localStiffness(0, kField)) << "d=" << d;
+    }
   }
 }
 

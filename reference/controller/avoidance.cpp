@@ -12,7 +12,8 @@ namespace sca::reference {
 
 double repulsivePotential(double d, const FieldParameters& field) {
   if (d > field.d_start) return 0.0;
-  const double gap = field.d_start - std::max(d, 0.0);
+  if (d < 0.0) return field.F_max * field.d_start / 3.0 - field.F_max * d;  // linear extension
+  const double gap = field.d_start - d;
   return field.F_max / (3.0 * field.d_start * field.d_start) * gap * gap * gap;  // (14)
 }
 

@@ -20,17 +20,19 @@ struct FieldParameters {
   double F_max = 25.0;    ///< [N], > 0
 };
 
-/// Repulsion potential (14): E = F_max/(3 d_start^2) (d_start - d)^3 for d <= d_start, else 0.
-/// Distances below 0 (overlapping volumes) are clamped to 0: E_rep(0) = F_max d_start / 3 is the
-/// largest value the field takes (the brakes engage long before, (37.1)).
+/// Repulsion potential (14): E = F_max/(3 d_start^2) (d_start - d)^3 for 0 <= d <= d_start, 0
+/// beyond. Extension (not in the paper) for overlapping volumes, d < 0: E_rep(0) - F_max d, the
+/// potential of the clamped force F_max, so that F = -dE/dd holds everywhere (the brakes engage
+/// long before, (37.1)).
 double repulsivePotential(double d, const FieldParameters& field);
 
 /// Repulsive force (15) = -dE/dd: F_max/d_start^2 (d - d_start)^2 for d <= d_start, else 0.
 /// Clamped at F_max for d < 0 (same reason as above).
 double repulsiveForce(double d, const FieldParameters& field);
 
-/// Local stiffness k(d) = d^2 E / dd^2 = 2 F_max (d_start - d)/d_start^2 (27), 0 beyond d_start;
-/// clamped at k(0) for d < 0. Continuous at d_start, so damping switches on smoothly.
+/// Local stiffness k(d) = d^2 E / dd^2 = 2 F_max (d_start - d)/d_start^2 (27), 0 beyond d_start.
+/// Continuous at d_start, so damping switches on smoothly. For d < 0 held at k(0) (not the 0 of
+/// the linear extension above): overlapping links keep their damping.
 double localStiffness(double d, const FieldParameters& field);
 
 /// General double diagonalization (Albu-Schaeffer et al. 2004, the paper's [19]) for a symmetric

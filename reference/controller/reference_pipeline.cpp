@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <span>
 
 #include "reference/controller/avoidance.hpp"
@@ -157,7 +158,11 @@ CycleMode ReferencePipeline::step(const CycleInput& in, CycleOutput& out) {
     // (17) drops J_i M^-1 J_j^T; the coupled variant keeps it (DESIGN.md).
     const double inv_m_ab =
         p.coupled_reflected_mass && inv_m_a > 0.0 && inv_m_b > 0.0 ? J_a_.dot(Minv_J_b_) : 0.0;
-    const double m_rel = relativeModeMass(inv_m_a, inv_m_b, inv_m_ab);
+    // m_rel > 1e12 kg: the relative mode cannot move (d independent of q up to round-off, e.g.
+    // two points rigidly connected along e); treated as immovable, no damping (its joint-space
+    // damping c (J_j - J_i)^T (J_j - J_i) would be ~|J_j - J_i| -> 0 anyway).
+    double m_rel = relativeModeMass(inv_m_a, inv_m_b, inv_m_ab);
+    if (m_rel * kImmovableInverseMass > 1.0) m_rel = std::numeric_limits<double>::infinity();
 
     // (33)-(36) and the overshoot model, then the reconstructed (37).
     r.e_pair = pairKineticEnergy(d_dot_a, d_dot_b, inv_m_a, inv_m_b);
