@@ -35,7 +35,7 @@ ReferencePipeline::ReferencePipeline(const Model& model, const PipelineOptions& 
   g_last_ = Eigen::VectorXd::Zero(n);
   J_x_a_ = Eigen::Matrix3Xd::Zero(3, n);
   J_x_b_ = Eigen::Matrix3Xd::Zero(3, n);
-  J_a_ = J_b_ = Minv_J_a_ = Minv_J_b_ = tau_coll_ = Eigen::VectorXd::Zero(n);
+  J_a_ = J_b_ = Linv_J_a_ = Linv_J_b_ = tau_coll_ = Eigen::VectorXd::Zero(n);
   e_pc_ = e_dot_pc_ = q_r_hold_ = q_d_last_ = Eigen::VectorXd::Zero(n_pc);
 }
 
@@ -140,24 +140,26 @@ CycleMode ReferencePipeline::step(const CycleInput& in, CycleOutput& out) {
     r.d_dot_a = d_dot_a;
     r.d_dot_b = d_dot_b;
 
-    // (25): inverse reflected masses J M^-1 J^T through the LLT solve, never an explicit
-    // inverse. A point on a link without DoF (J = 0) gives 0: M_d = infinity, immovable.
-    Minv_J_a_ = J_a_;
-    llt_.solveInPlace(Minv_J_a_);
-    Minv_J_b_ = J_b_;
-    llt_.solveInPlace(Minv_J_b_);
+    // (25): inverse reflected masses J M^-1 J^T through the Cholesky factor, never an explicit
+    // inverse: with M = L L^T and y = L^-1 J^T (one triangular solve), J M^-1 J^T = y^T y and the
+    // coupling J_i M^-1 J_j^T = y_i^T y_j. A point on a link without DoF (J = 0) gives 0:
+    // M_d = infinity, immovable.
+    Linv_J_a_ = J_a_;
+    llt_.matrixL().solveInPlace(Linv_J_a_);
+    Linv_J_b_ = J_b_;
+    llt_.matrixL().solveInPlace(Linv_J_b_);
     // Below kImmovableInverseMass (M_d > 1e12 kg: a contact point on, or within round-off of, the
     // axis of the only joints that move it) the point counts as immovable, so that round-off in
     // J does not show up as absurd masses; the torque such a point receives is ~|J| and vanishes.
     const auto immovableIfTiny = [](double inv_m) { return inv_m > kImmovableInverseMass ? inv_m : 0.0; };
-    const double inv_m_a = immovableIfTiny(J_a_.dot(Minv_J_a_));
-    const double inv_m_b = immovableIfTiny(J_b_.dot(Minv_J_b_));
+    const double inv_m_a = immovableIfTiny(Linv_J_a_.squaredNorm());
+    const double inv_m_b = immovableIfTiny(Linv_J_b_.squaredNorm());
     // Reported M_d = 0 stands for "immovable" (M_d = infinity; no non-finite output).
     r.reflected_mass_a = inv_m_a > 0.0 ? 1.0 / inv_m_a : 0.0;
     r.reflected_mass_b = inv_m_b > 0.0 ? 1.0 / inv_m_b : 0.0;
     // (17) drops J_i M^-1 J_j^T; the coupled variant keeps it (DESIGN.md).
     const double inv_m_ab =
-        p.coupled_reflected_mass && inv_m_a > 0.0 && inv_m_b > 0.0 ? J_a_.dot(Minv_J_b_) : 0.0;
+        p.coupled_reflected_mass && inv_m_a > 0.0 && inv_m_b > 0.0 ? Linv_J_a_.dot(Linv_J_b_) : 0.0;
     // m_rel > 1e12 kg: the relative mode cannot move (d independent of q up to round-off, e.g.
     // two points rigidly connected along e); treated as immovable, no damping (its joint-space
     // damping c (J_j - J_i)^T (J_j - J_i) would be ~|J_j - J_i| -> 0 anyway).

@@ -63,7 +63,7 @@ class ReferencePipeline final : public Pipeline {
   Eigen::VectorXd g_last_;       ///< last finite g, used when the brakes engage on bad input
   Eigen::Matrix3Xd J_x_a_, J_x_b_;  ///< point Jacobians of x_i and x_j (19)
   Eigen::VectorXd J_a_, J_b_;    ///< J_i^T, J_j^T (23), as columns
-  Eigen::VectorXd Minv_J_a_, Minv_J_b_;  ///< M^-1 J_i^T, M^-1 J_j^T (25)
+  Eigen::VectorXd Linv_J_a_, Linv_J_b_;  ///< L^-1 J_i^T, L^-1 J_j^T with M = L L^T (25)
   Eigen::VectorXd tau_coll_;
 
   // Admittance state (31) in error coordinates e = q_d - q_r, one entry per position dof.
