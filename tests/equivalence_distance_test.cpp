@@ -76,6 +76,26 @@ std::string pairType(const Model& m, const VolumePair& p) {
   return (n_a <= 2 && n_b <= 2) ? "closed-form" : "gjk";
 }
 
+// Where the closest pair of two cores is not unique (parallel faces, e.g. Baxter's gripper
+// fingers), two correct implementations may return different witness points. Points that differ
+// are then accepted if they are a valid witness pair of the same distance: the core points
+// x'_a = p_a - r_a e and x'_b = p_b + r_b e lie on the supporting planes of both cores along e
+// (optimality of GJK's result) and are d' = d + r_a + r_b apart along e.
+bool validWitnesses(const Model& m, const VolumePair& vp, const std::vector<Eigen::Isometry3d>& X_WL,
+                    const PairDistance& o, double tol) {
+  if (o.status != DistanceStatus::kSeparated) return false;
+  const CollisionVolume& a = m.volumes[vp.a];
+  const CollisionVolume& b = m.volumes[vp.b];
+  const Eigen::Vector3d core_a = o.p_W_a - a.radius * o.e_W;
+  const Eigen::Vector3d core_b = o.p_W_b + b.radius * o.e_W;
+  double max_a = -1e300, min_b = 1e300;
+  for (const auto& p : a.p_L) max_a = std::max(max_a, (X_WL[a.link] * p).dot(o.e_W));
+  for (const auto& p : b.p_L) min_b = std::min(min_b, (X_WL[b.link] * p).dot(o.e_W));
+  const double d_core = o.distance + a.radius + b.radius;
+  return std::abs(core_a.dot(o.e_W) - max_a) <= tol && std::abs(core_b.dot(o.e_W) - min_b) <= tol &&
+         ((core_b - core_a) - d_core * o.e_W).norm() <= tol;
+}
+
 class DistanceEquivalence : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(DistanceEquivalence, MatchesReferenceOnSeededConfigurations) {
@@ -114,7 +134,8 @@ TEST_P(DistanceEquivalence, MatchesReferenceOnSeededConfigurations) {
       const std::string type = r.status == DistanceStatus::kPenetrating ? "penetrating" : pairType(model, vp);
       const Tolerance& tol = kTolerance.at(type);
       const double e_d = std::abs(r.distance - o.distance);
-      const double e_p = std::max((r.p_W_a - o.p_W_a).norm(), (r.p_W_b - o.p_W_b).norm());
+      double e_p = std::max((r.p_W_a - o.p_W_a).norm(), (r.p_W_b - o.p_W_b).norm());
+      if (e_p > tol.point_m && validWitnesses(model, vp, X_WL, o, tol.point_m)) e_p = 0.0;  // non-unique pair
       const double e_e = (r.e_W - o.e_W).norm();
       Worst& w = worst()[GetParam() + " " + type];
       w.distance = std::max(w.distance, e_d);
