@@ -1,0 +1,229 @@
+// FCL 0.7 distance backends "fcl-libccd" and "fcl-indep" (solver GST_LIBCCD / GST_INDEP).
+// How each swept-sphere volume (1) maps to an FCL shape, and what is approximate: see
+// backends/README.md. <fcl/...> is included only in this file.
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/convex.h>
+#include <fcl/geometry/shape/sphere.h>
+
+#include <array>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "backends/fcl/core_geometry.hpp"
+#include "src/registry.hpp"
+
+namespace sca {
+namespace {
+
+using Eigen::Vector3d;
+using backend_detail::CoreGeometry;
+using backend_detail::CoreKind;
+
+/// GJK termination tolerance handed to FCL (DistanceRequest::distance_tolerance) [m].
+constexpr double kGjkTolerance = 1e-9;
+/// Below this length a witness-point difference defines no direction [m].
+constexpr double kMinDirectionLength = 1e-12;
+
+/// One volume as FCL sees it.
+struct FclVolume {
+  std::shared_ptr<fcl::CollisionGeometryd> shape;
+  Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();  ///< FCL shape frame S in link frame L
+  double radius = 0.0;        ///< r of (1)
+  double post_radius = 0.0;   ///< radius subtracted after the query: r for Convex cores, else 0
+  LinkIndex link = kNoIndex;
+  CoreKind kind = CoreKind::kPoint;
+  std::vector<Vector3d> hull_L;  ///< core hull vertices in L (support functions)
+  Vector3d centroid_L = Vector3d::Zero();
+};
+
+FclVolume makeFclVolume(const CollisionVolume& v) {
+  if (!(v.radius >= 0.0) || !std::isfinite(v.radius))
+    throw std::invalid_argument("FCL backend: volume '" + v.name + "' has radius " + std::to_string(v.radius) +
+                                ", expected a finite r >= 0");
+  FclVolume out;
+  const CoreGeometry core = backend_detail::computeConvexHull(v.p_L);  // throws on empty / NaN
+  out.radius = v.radius;
+  out.link = v.link;
+  out.kind = core.kind;
+  out.hull_L = core.vertices;
+  out.centroid_L = core.centroid;
+  switch (core.kind) {
+    case CoreKind::kPoint:  // exact: sphere of radius r about the point
+      out.shape = std::make_shared<fcl::Sphered>(v.radius);
+      out.X_LS.translation() = core.vertices[0];
+      break;
+    case CoreKind::kSegment: {  // exact: FCL's capsule is centred, along its local z
+      const Vector3d a = core.vertices[0], b = core.vertices[1];
+      const double length = (b - a).norm();
+      out.shape = std::make_shared<fcl::Capsuled>(v.radius, length);
+      out.X_LS.linear() = Eigen::Quaterniond::FromTwoVectors(Vector3d::UnitZ(), (b - a) / length).toRotationMatrix();
+      out.X_LS.translation() = 0.5 * (a + b);
+      break;
+    }
+    case CoreKind::kPolygon:
+    case CoreKind::kPolyhedron: {  // core as fcl::Convex; radius subtracted after (3)
+      auto vertices = std::make_shared<const std::vector<fcl::Vector3d>>(core.vertices.begin(), core.vertices.end());
+      auto faces = std::make_shared<const std::vector<int>>(core.faces);
+      // throw_if_invalid = false: a near-degenerate hull only disables FCL's edge walking.
+      out.shape = std::make_shared<fcl::Convexd>(vertices, core.num_faces, faces, false);
+      out.post_radius = v.radius;
+      break;
+    }
+  }
+  out.shape->computeLocalAABB();
+  return out;
+}
+
+class FclDistanceBackend final : public DistanceBackend {
+ public:
+  FclDistanceBackend(const Model& model, fcl::GJKSolverType solver, std::string name)
+      : name_(std::move(name)), solver_(solver), links_(model.kinematics.links.size()) {
+    volumes_.reserve(model.volumes.size());
+    for (const auto& v : model.volumes) volumes_.push_back(makeFclVolume(v));
+    pairs_ = model.checked_pairs;
+    std::size_t max_points = 1;
+    for (const auto& v : volumes_) max_points = std::max(max_points, v.hull_L.size());
+    p_W_a_.resize(max_points);
+    p_W_b_.resize(max_points);
+  }
+
+  std::string_view name() const override { return name_; }
+  /// fcl::distance constructs a solver and GJK objects per call, and fcl::Convex's support
+  /// function allocates a visited-vertex vector on every call: never allocation-free.
+  bool allocationFree() const override { return false; }
+
+  void computeDistances(std::span<const Eigen::Isometry3d> X_WL, std::span<PairDistance> out) override {
+    const std::size_t n = std::min(out.size(), pairs_.size());
+    if (X_WL.size() < links_) {  // precondition violated: report every pair as touching (safe)
+      for (std::size_t k = 0; k < n; ++k) out[k] = PairDistance{0.0, Vector3d::Zero(), Vector3d::Zero(), Vector3d::UnitX(), DistanceStatus::kNotConverged};
+      return;
+    }
+    for (std::size_t k = 0; k < n; ++k)
+      out[k] = pairDistance(volumes_[pairs_[k].a], X_WL[volumes_[pairs_[k].a].link],
+                            volumes_[pairs_[k].b], X_WL[volumes_[pairs_[k].b].link]);
+  }
+
+ private:
+  PairDistance pairDistance(const FclVolume& a, const Eigen::Isometry3d& X_WLa, const FclVolume& b,
+                            const Eigen::Isometry3d& X_WLb) {
+    const fcl::Transform3d X_WSa = X_WLa * a.X_LS;
+    const fcl::Transform3d X_WSb = X_WLb * b.X_LS;
+    double d_fcl = -1.0;
+    Vector3d p1 = Vector3d::Zero(), p2 = Vector3d::Zero();
+    bool ok = false;
+    try {
+      // GST_LIBCCD: signed distance on (EPA depth and surface points when penetrating).
+      // GST_INDEP: FCL 0.7 has no signed distance for it; with the flag on, fcl::distance would
+      // run collide() and index its contacts unchecked, so we ask for the unsigned distance
+      // and query the penetration ourselves below.
+      const bool is_libccd = solver_ == fcl::GST_LIBCCD;
+      fcl::DistanceRequestd request(true, is_libccd, 0.0, 0.0, kGjkTolerance, solver_);
+      fcl::DistanceResultd result;
+      fcl::distance(a.shape.get(), X_WSa, b.shape.get(), X_WSb, request, result);
+      d_fcl = result.min_distance;
+      p1 = result.nearest_points[0];
+      p2 = result.nearest_points[1];
+      ok = std::isfinite(d_fcl) && p1.allFinite() && p2.allFinite();
+    } catch (...) {
+      ok = false;
+    }
+    if (ok && d_fcl > 0.0 && (p2 - p1).norm() > kMinDirectionLength) {
+      // Separated FCL shapes: d = d' - r_a - r_b (3), points shifted by the radii (4)-(5).
+      PairDistance r;
+      r.e_W = (p2 - p1).normalized();
+      r.distance = d_fcl - a.post_radius - b.post_radius;
+      r.p_W_a = p1 + a.post_radius * r.e_W;
+      r.p_W_b = p2 - b.post_radius * r.e_W;
+      r.status = r.distance + a.radius + b.radius > 0.0 ? DistanceStatus::kSeparated : DistanceStatus::kPenetrating;
+      return r;
+    }
+    // Overlapping (or touching, or failed) FCL shapes: take a direction from FCL, then the
+    // exact separation along it from the support functions (a safe-side bound, see
+    // core_geometry.hpp).
+    std::array<Vector3d, 5> candidates;
+    std::size_t count = 0;
+    Vector3d pos = Vector3d::Zero();
+    bool have_pos = false;
+    if (solver_ == fcl::GST_LIBCCD) {
+      if (ok && (p1 - p2).norm() > kMinDirectionLength) {
+        candidates[count++] = (p1 - p2).normalized();  // EPA: b moves along p1 - p2 to separate
+        pos = 0.5 * (p1 + p2);
+        have_pos = true;
+      }
+    } else {
+      try {
+        fcl::CollisionRequestd request(1, true, 1, false, true, fcl::GST_INDEP, kGjkTolerance);
+        fcl::CollisionResultd result;
+        fcl::collide(a.shape.get(), X_WSa, b.shape.get(), X_WSb, request, result);
+        if (result.numContacts() > 0) {
+          const auto& c = result.getContact(0);
+          if (c.normal.allFinite() && c.normal.norm() > 0.5 && c.pos.allFinite()) {
+            candidates[count++] = c.normal.normalized();  // documented o1 -> o2; sign re-checked below
+            pos = c.pos;
+            have_pos = true;
+          }
+        }
+      } catch (...) {
+      }
+    }
+    return fromDirections(a, X_WLa, b, X_WLb, candidates, count, have_pos ? &pos : nullptr);
+  }
+
+  /// Best safe-side result over the candidate directions plus deterministic fallbacks (the
+  /// centroid direction, then the world axes), each tried with both signs.
+  PairDistance fromDirections(const FclVolume& a, const Eigen::Isometry3d& X_WLa, const FclVolume& b,
+                              const Eigen::Isometry3d& X_WLb, std::array<Vector3d, 5>& candidates,
+                              std::size_t count, const Vector3d* pos) {
+    const std::size_t na = a.hull_L.size(), nb = b.hull_L.size();
+    for (std::size_t i = 0; i < na; ++i) p_W_a_[i] = X_WLa * a.hull_L[i];
+    for (std::size_t i = 0; i < nb; ++i) p_W_b_[i] = X_WLb * b.hull_L[i];
+    const std::span<const Vector3d> A(p_W_a_.data(), na), B(p_W_b_.data(), nb);
+    const Vector3d c_a = X_WLa * a.centroid_L, c_b = X_WLb * b.centroid_L;
+    const bool primary = count > 0;
+    if ((c_b - c_a).norm() > kMinDirectionLength && count < candidates.size())
+      candidates[count++] = (c_b - c_a).normalized();
+    PairDistance r;
+    double best = -std::numeric_limits<double>::infinity();
+    auto consider = [&](const Vector3d& e) {
+      const double s = backend_detail::separationAlong(A, a.radius, B, b.radius, e);
+      if (s > best) { best = s; r.e_W = e; }
+    };
+    for (std::size_t i = 0; i < count; ++i) { consider(candidates[i]); consider(-candidates[i]); }
+    if (!primary)
+      for (int axis = 0; axis < 3; ++axis) { consider(Vector3d::Unit(axis)); consider(-Vector3d::Unit(axis)); }
+    const Vector3d& e = r.e_W;
+    r.distance = best;
+    const Vector3d o = pos ? *pos : 0.5 * (c_a + c_b);
+    // Witness points on each volume's supporting plane normal to e, on the line through o.
+    r.p_W_a = o + (backend_detail::supportValue(A, e) + a.radius - e.dot(o)) * e;
+    r.p_W_b = o + (-backend_detail::supportValue(B, -e) - b.radius - e.dot(o)) * e;
+    r.status = r.distance + a.radius + b.radius > 0.0 ? DistanceStatus::kSeparated : DistanceStatus::kPenetrating;
+    return r;
+  }
+
+  std::string name_;
+  fcl::GJKSolverType solver_;
+  std::size_t links_;
+  std::vector<FclVolume> volumes_;
+  std::vector<VolumePair> pairs_;
+  std::vector<Vector3d> p_W_a_, p_W_b_;  // scratch, sized at construction
+};
+
+const detail::DistanceRegistry::Registrar kRegisterLibccd(
+    "fcl-libccd",
+    "FCL 0.7, solver GST_LIBCCD, signed distance: sphere (1 point) / capsule (2) / Convex core (>= 3, radius "
+    "subtracted after); penetration by FCL's EPA. Allocates.",
+    [](const Model& m) { return std::make_unique<FclDistanceBackend>(m, fcl::GST_LIBCCD, "fcl-libccd"); });
+
+const detail::DistanceRegistry::Registrar kRegisterIndep(
+    "fcl-indep",
+    "FCL 0.7, solver GST_INDEP: same shapes; analytic sphere/capsule pairs, GJK otherwise; penetration "
+    "direction from fcl::collide (EPA), depth from support functions. Allocates.",
+    [](const Model& m) { return std::make_unique<FclDistanceBackend>(m, fcl::GST_INDEP, "fcl-indep"); });
+
+}  // namespace
+}  // namespace sca
