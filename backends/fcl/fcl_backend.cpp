@@ -30,7 +30,8 @@ constexpr double kMinDirectionLength = 1e-12;
 
 /// One volume as FCL sees it.
 struct FclVolume {
-  std::shared_ptr<fcl::CollisionGeometryd> shape;
+  std::shared_ptr<fcl::CollisionGeometryd> shape;       ///< Sphere(r) / Capsule(r, l) / Convex core
+  std::shared_ptr<fcl::CollisionGeometryd> core_shape;  ///< the core alone: Sphere(0) / Capsule(0, l) / Convex
   Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();  ///< FCL shape frame S in link frame L
   double radius = 0.0;        ///< r of (1)
   double post_radius = 0.0;   ///< radius subtracted after the query: r for Convex cores, else 0
@@ -38,6 +39,8 @@ struct FclVolume {
   CoreKind kind = CoreKind::kPoint;
   std::vector<Vector3d> hull_L;  ///< core hull vertices in L (support functions)
   Vector3d centroid_L = Vector3d::Zero();
+  Vector3d axis_L = Vector3d::Zero();  ///< segment direction (kSegment) or plane normal (kPolygon)
+  std::vector<Vector3d> face_normals_L;  ///< outward face normals (kPolyhedron): candidate directions
 };
 
 FclVolume makeFclVolume(const CollisionVolume& v) {
@@ -54,12 +57,15 @@ FclVolume makeFclVolume(const CollisionVolume& v) {
   switch (core.kind) {
     case CoreKind::kPoint:  // exact: sphere of radius r about the point
       out.shape = std::make_shared<fcl::Sphered>(v.radius);
+      out.core_shape = std::make_shared<fcl::Sphered>(0.0);
       out.X_LS.translation() = core.vertices[0];
       break;
     case CoreKind::kSegment: {  // exact: FCL's capsule is centred, along its local z
       const Vector3d a = core.vertices[0], b = core.vertices[1];
       const double length = (b - a).norm();
       out.shape = std::make_shared<fcl::Capsuled>(v.radius, length);
+      out.core_shape = std::make_shared<fcl::Capsuled>(0.0, length);
+      out.axis_L = (b - a) / length;
       out.X_LS.linear() = Eigen::Quaterniond::FromTwoVectors(Vector3d::UnitZ(), (b - a) / length).toRotationMatrix();
       out.X_LS.translation() = 0.5 * (a + b);
       break;
@@ -70,11 +76,24 @@ FclVolume makeFclVolume(const CollisionVolume& v) {
       auto faces = std::make_shared<const std::vector<int>>(core.faces);
       // throw_if_invalid = false: a near-degenerate hull only disables FCL's edge walking.
       out.shape = std::make_shared<fcl::Convexd>(vertices, core.num_faces, faces, false);
+      out.core_shape = out.shape;
       out.post_radius = v.radius;
+      for (std::size_t f = 0, i = 0; f < static_cast<std::size_t>(core.num_faces); ++f) {
+        const int n = core.faces[i];
+        const Vector3d& p0 = core.vertices[core.faces[i + 1]];
+        const Vector3d normal = (core.vertices[core.faces[i + 2]] - p0).cross(core.vertices[core.faces[i + 3]] - p0);
+        if (core.kind == CoreKind::kPolyhedron && normal.norm() > 0) out.face_normals_L.push_back(normal.normalized());
+        i += n + 1;
+      }
+      if (core.kind == CoreKind::kPolygon) {  // the flat core's normal: a candidate direction
+        const Vector3d& p0 = core.vertices[core.faces[1]];
+        out.axis_L = (core.vertices[core.faces[2]] - p0).cross(core.vertices[core.faces[3]] - p0).normalized();
+      }
       break;
     }
   }
   out.shape->computeLocalAABB();
+  out.core_shape->computeLocalAABB();
   return out;
 }
 
@@ -108,49 +127,73 @@ class FclDistanceBackend final : public DistanceBackend {
   }
 
  private:
+  /// Unsigned FCL distance and nearest points; false when penetrating, failed or non-finite.
+  bool fclDistance(const fcl::CollisionGeometryd* a, const fcl::Transform3d& X_Wa, const fcl::CollisionGeometryd* b,
+                   const fcl::Transform3d& X_Wb, bool is_signed, double* d, Vector3d* p1, Vector3d* p2) const {
+    try {
+      fcl::DistanceRequestd request(true, is_signed, 0.0, 0.0, kGjkTolerance, solver_);
+      fcl::DistanceResultd result;
+      fcl::distance(a, X_Wa, b, X_Wb, request, result);
+      *d = result.min_distance;
+      *p1 = result.nearest_points[0];
+      *p2 = result.nearest_points[1];
+      return std::isfinite(*d) && p1->allFinite() && p2->allFinite();
+    } catch (...) {  // FCL throws on some degenerate configurations (FailedAtThisConfiguration)
+      return false;
+    }
+  }
+
   PairDistance pairDistance(const FclVolume& a, const Eigen::Isometry3d& X_WLa, const FclVolume& b,
                             const Eigen::Isometry3d& X_WLb) {
     const fcl::Transform3d X_WSa = X_WLa * a.X_LS;
     const fcl::Transform3d X_WSb = X_WLb * b.X_LS;
-    double d_fcl = -1.0;
+    double d = -1.0;
     Vector3d p1 = Vector3d::Zero(), p2 = Vector3d::Zero();
-    bool ok = false;
-    try {
-      // GST_LIBCCD: signed distance on (EPA depth and surface points when penetrating).
-      // GST_INDEP: FCL 0.7 has no signed distance for it; with the flag on, fcl::distance would
-      // run collide() and index its contacts unchecked, so we ask for the unsigned distance
-      // and query the penetration ourselves below.
-      const bool is_libccd = solver_ == fcl::GST_LIBCCD;
-      fcl::DistanceRequestd request(true, is_libccd, 0.0, 0.0, kGjkTolerance, solver_);
-      fcl::DistanceResultd result;
-      fcl::distance(a.shape.get(), X_WSa, b.shape.get(), X_WSb, request, result);
-      d_fcl = result.min_distance;
-      p1 = result.nearest_points[0];
-      p2 = result.nearest_points[1];
-      ok = std::isfinite(d_fcl) && p1.allFinite() && p2.allFinite();
-    } catch (...) {
-      ok = false;
+    // 1. The FCL shapes (sphere / capsule with their radius, Convex cores), unsigned distance:
+    //    FCL's analytic routines for sphere and capsule pairs, GJK otherwise.
+    // 2. If they overlap: the cores alone (Sphere(0), Capsule(0, l), Convex), unsigned:
+    //    d = d' - r_a - r_b (3), points shifted by the radii along e (4)-(5).
+    // Signed distance is not used for curved shapes: FCL 0.7's libccd EPA on spheres/capsules
+    // with a tight tolerance can run unbounded (seen: coincident sphere centres), and GST_INDEP
+    // has none (see README.md).
+    const bool same_shapes = a.core_shape == a.shape && b.core_shape == b.shape;
+    double post_a = a.post_radius, post_b = b.post_radius;
+    bool ok = fclDistance(a.shape.get(), X_WSa, b.shape.get(), X_WSb, false, &d, &p1, &p2) && d > 0.0 &&
+              (p2 - p1).norm() > kMinDirectionLength;
+    if (!ok && !same_shapes) {
+      post_a = a.radius;
+      post_b = b.radius;
+      ok = fclDistance(a.core_shape.get(), X_WSa, b.core_shape.get(), X_WSb, false, &d, &p1, &p2) && d > 0.0 &&
+           (p2 - p1).norm() > kMinDirectionLength;
     }
-    if (ok && d_fcl > 0.0 && (p2 - p1).norm() > kMinDirectionLength) {
-      // Separated FCL shapes: d = d' - r_a - r_b (3), points shifted by the radii (4)-(5).
+    // Touching cores (d' = 0, e.g. crossing segments): FCL's nearest point locates the contact.
+    const bool touching = !ok && std::isfinite(d) && d >= 0.0 && p1.allFinite() && p2.allFinite();
+    const Vector3d touch_pos = 0.5 * (p1 + p2);
+    if (ok) {
       PairDistance r;
       r.e_W = (p2 - p1).normalized();
-      r.distance = d_fcl - a.post_radius - b.post_radius;
-      r.p_W_a = p1 + a.post_radius * r.e_W;
-      r.p_W_b = p2 - b.post_radius * r.e_W;
-      r.status = r.distance + a.radius + b.radius > 0.0 ? DistanceStatus::kSeparated : DistanceStatus::kPenetrating;
+      r.distance = d - post_a - post_b;
+      r.p_W_a = p1 + post_a * r.e_W;
+      r.p_W_b = p2 - post_b * r.e_W;
+      r.status = DistanceStatus::kSeparated;
       return r;
     }
-    // Overlapping (or touching, or failed) FCL shapes: take a direction from FCL, then the
-    // exact separation along it from the support functions (a safe-side bound, see
-    // core_geometry.hpp).
-    std::array<Vector3d, 5> candidates;
+    // 3. The cores intersect (d' = 0): a direction from FCL's penetration query on the cores,
+    //    then the exact separation along it from the support functions (a safe-side bound, see
+    //    core_geometry.hpp). GST_LIBCCD: signed distance (EPA; b moves along p1 - p2).
+    //    GST_INDEP: fcl::collide with contacts (EPA; normal documented "from o1 to o2").
+    std::array<Vector3d, 6> candidates;
     std::size_t count = 0;
-    Vector3d pos = Vector3d::Zero();
-    bool have_pos = false;
-    if (solver_ == fcl::GST_LIBCCD) {
-      if (ok && (p1 - p2).norm() > kMinDirectionLength) {
-        candidates[count++] = (p1 - p2).normalized();  // EPA: b moves along p1 - p2 to separate
+    Vector3d pos = touching ? touch_pos : Vector3d::Zero();
+    bool have_pos = touching;
+    // EPA only where the Minkowski difference of the cores is a solid polytope (a polyhedron is
+    // involved): point and segment cores have no interior, so their EPA is degenerate.
+    const bool solid = a.kind == CoreKind::kPolyhedron || b.kind == CoreKind::kPolyhedron;
+    if (!solid) {
+    } else if (solver_ == fcl::GST_LIBCCD) {
+      if (fclDistance(a.core_shape.get(), X_WSa, b.core_shape.get(), X_WSb, true, &d, &p1, &p2) && d <= 0.0 &&
+          (p1 - p2).norm() > kMinDirectionLength) {
+        candidates[count++] = (p1 - p2).normalized();
         pos = 0.5 * (p1 + p2);
         have_pos = true;
       }
@@ -158,11 +201,11 @@ class FclDistanceBackend final : public DistanceBackend {
       try {
         fcl::CollisionRequestd request(1, true, 1, false, true, fcl::GST_INDEP, kGjkTolerance);
         fcl::CollisionResultd result;
-        fcl::collide(a.shape.get(), X_WSa, b.shape.get(), X_WSb, request, result);
+        fcl::collide(a.core_shape.get(), X_WSa, b.core_shape.get(), X_WSb, request, result);
         if (result.numContacts() > 0) {
           const auto& c = result.getContact(0);
           if (c.normal.allFinite() && c.normal.norm() > 0.5 && c.pos.allFinite()) {
-            candidates[count++] = c.normal.normalized();  // documented o1 -> o2; sign re-checked below
+            candidates[count++] = c.normal.normalized();  // sign re-checked below
             pos = c.pos;
             have_pos = true;
           }
@@ -170,20 +213,25 @@ class FclDistanceBackend final : public DistanceBackend {
       } catch (...) {
       }
     }
+    // Degenerate cores (segments, flat polygons): the normal of the two directions / the plane.
+    const Vector3d u_a = X_WLa.linear() * a.axis_L, u_b = X_WLb.linear() * b.axis_L;
+    if (a.kind == CoreKind::kSegment && b.kind == CoreKind::kSegment && u_a.cross(u_b).norm() > 1e-9)
+      candidates[count++] = u_a.cross(u_b).normalized();
+    if (a.kind == CoreKind::kPolygon) candidates[count++] = u_a;
+    if (b.kind == CoreKind::kPolygon) candidates[count++] = u_b;
     return fromDirections(a, X_WLa, b, X_WLb, candidates, count, have_pos ? &pos : nullptr);
   }
 
   /// Best safe-side result over the candidate directions plus deterministic fallbacks (the
-  /// centroid direction, then the world axes), each tried with both signs.
+  /// centroid direction, the world axes), each tried with both signs.
   PairDistance fromDirections(const FclVolume& a, const Eigen::Isometry3d& X_WLa, const FclVolume& b,
-                              const Eigen::Isometry3d& X_WLb, std::array<Vector3d, 5>& candidates,
+                              const Eigen::Isometry3d& X_WLb, std::array<Vector3d, 6>& candidates,
                               std::size_t count, const Vector3d* pos) {
     const std::size_t na = a.hull_L.size(), nb = b.hull_L.size();
     for (std::size_t i = 0; i < na; ++i) p_W_a_[i] = X_WLa * a.hull_L[i];
     for (std::size_t i = 0; i < nb; ++i) p_W_b_[i] = X_WLb * b.hull_L[i];
     const std::span<const Vector3d> A(p_W_a_.data(), na), B(p_W_b_.data(), nb);
     const Vector3d c_a = X_WLa * a.centroid_L, c_b = X_WLb * b.centroid_L;
-    const bool primary = count > 0;
     if ((c_b - c_a).norm() > kMinDirectionLength && count < candidates.size())
       candidates[count++] = (c_b - c_a).normalized();
     PairDistance r;
@@ -193,8 +241,10 @@ class FclDistanceBackend final : public DistanceBackend {
       if (s > best) { best = s; r.e_W = e; }
     };
     for (std::size_t i = 0; i < count; ++i) { consider(candidates[i]); consider(-candidates[i]); }
-    if (!primary)
-      for (int axis = 0; axis < 3; ++axis) { consider(Vector3d::Unit(axis)); consider(-Vector3d::Unit(axis)); }
+    for (int axis = 0; axis < 3; ++axis) { consider(Vector3d::Unit(axis)); consider(-Vector3d::Unit(axis)); }
+    // Face normals of polyhedral cores: the minimum translation of two polytopes in face contact.
+    for (const auto& n : a.face_normals_L) consider(X_WLa.linear() * n);
+    for (const auto& n : b.face_normals_L) consider(-(X_WLb.linear() * n));
     const Vector3d& e = r.e_W;
     r.distance = best;
     const Vector3d o = pos ? *pos : 0.5 * (c_a + c_b);
