@@ -108,7 +108,21 @@ TEST(Characterization, BackendsAgainstAnalyticTruth) {
   if (std::getenv("SCA_WRITE_RESULTS")) write(std::filesystem::path(SCA_SOURCE_DIR) / "results");
 }
 
-Tolerance toleranceFor(const std::string&, const std::string&, const std::string&) { return {1e9, 1e9}; }
+// The asserted tolerance table (measured maxima in results/characterization.md, x ~5-10).
+//  backend     | sphere/capsule pairs, boxes | triangle (flat Convex core) | box-box touching
+//  reference   | 1e-12 / 1e-12               | 1e-12 / 1e-12               | 1e-12 / 1e-12
+//  fcl-libccd, | 1e-12 / 1e-12 (FCL analytic | 2e-8 / 1e-4 (GJK, tolerance | 1e-12 / 1e-12
+//  ccd-mpr,    |  routines; boxes: face-     |  1e-9; witness ~ sqrt(tol)) |
+//  ccd-gjk     |  normal candidates)         |                             |
+//  fcl-indep   | 1e-12 / 1e-12               | 1e-7 / 2e-4 (FCL's own GJK) | 1e-12 / 0.1 (contact pos
+//              |                             |                             |  of FCL's EPA off surface)
+Tolerance toleranceFor(const std::string& backend, const std::string& shape_pair, const std::string& c) {
+  if (backend == "reference" || backend == "optimized") return {1e-12, 1e-12};
+  const bool indep = backend == "fcl-indep";
+  if (shape_pair == "triangle-sphere") return indep ? Tolerance{1e-7, 2e-4} : Tolerance{2e-8, 1e-4};
+  if (indep && shape_pair == "box-box" && c == "touching") return {1e-12, 0.1};
+  return {1e-12, 1e-12};
+}
 
 }  // namespace
 }  // namespace sca

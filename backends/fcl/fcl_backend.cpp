@@ -156,10 +156,13 @@ class FclDistanceBackend final : public DistanceBackend {
     // Signed distance is not used for curved shapes: FCL 0.7's libccd EPA on spheres/capsules
     // with a tight tolerance can run unbounded (seen: coincident sphere centres), and GST_INDEP
     // has none (see README.md).
-    const bool same_shapes = a.core_shape == a.shape && b.core_shape == b.shape;
+    //    (A Convex against a Sphere(0) / Capsule(0) core would be exact in theory, but FCL 0.7's
+    //    libccd GJK distance then stops early: _ccdDist ends when a new support point is as far
+    //    from the origin as the current estimate, which happens on box faces; seen 4.5 mm low.)
     double post_a = a.post_radius, post_b = b.post_radius;
     bool ok = fclDistance(a.shape.get(), X_WSa, b.shape.get(), X_WSb, false, &d, &p1, &p2) && d > 0.0 &&
               (p2 - p1).norm() > kMinDirectionLength;
+    const bool same_shapes = a.core_shape == a.shape && b.core_shape == b.shape;
     if (!ok && !same_shapes) {
       post_a = a.radius;
       post_b = b.radius;
@@ -172,7 +175,11 @@ class FclDistanceBackend final : public DistanceBackend {
     if (ok) {
       PairDistance r;
       r.e_W = (p2 - p1).normalized();
-      r.distance = d - post_a - post_b;
+      // GJK approaches the distance from above and stops when it improves by less than its
+      // tolerance: on curved shapes (capsule vs Convex) it over-estimates by up to ~1e-7 m.
+      // The exact separation along its direction is a certified lower bound; report the
+      // smaller, so the backend never errs on the unsafe side (STYLE.md "Errors").
+      r.distance = std::min(d - post_a - post_b, separationAlong(a, X_WLa, b, X_WLb, r.e_W));
       r.p_W_a = p1 + post_a * r.e_W;
       r.p_W_b = p2 - post_b * r.e_W;
       r.status = DistanceStatus::kSeparated;
@@ -182,7 +189,7 @@ class FclDistanceBackend final : public DistanceBackend {
     //    then the exact separation along it from the support functions (a safe-side bound, see
     //    core_geometry.hpp). GST_LIBCCD: signed distance (EPA; b moves along p1 - p2).
     //    GST_INDEP: fcl::collide with contacts (EPA; normal documented "from o1 to o2").
-    std::array<Vector3d, 6> candidates;
+    std::array<Vector3d, 7> candidates;
     std::size_t count = 0;
     Vector3d pos = touching ? touch_pos : Vector3d::Zero();
     bool have_pos = touching;
@@ -205,7 +212,10 @@ class FclDistanceBackend final : public DistanceBackend {
         if (result.numContacts() > 0) {
           const auto& c = result.getContact(0);
           if (c.normal.allFinite() && c.normal.norm() > 0.5 && c.pos.allFinite()) {
-            candidates[count++] = c.normal.normalized();  // sign re-checked below
+            // FCL 0.7 quirk: GJKSolver_indep::shapeIntersect returns EPA's normal in shape 1's
+            // local frame (its contact point is transformed by tf1, the normal is not), so we
+            // rotate it to the world. Its sign is re-checked below.
+            candidates[count++] = (X_WSa.linear() * c.normal).normalized();
             pos = c.pos;
             have_pos = true;
           }
@@ -222,10 +232,20 @@ class FclDistanceBackend final : public DistanceBackend {
     return fromDirections(a, X_WLa, b, X_WLb, candidates, count, have_pos ? &pos : nullptr);
   }
 
+  /// separationAlong of core_geometry.hpp for the two volumes at their poses.
+  double separationAlong(const FclVolume& a, const Eigen::Isometry3d& X_WLa, const FclVolume& b,
+                         const Eigen::Isometry3d& X_WLb, const Vector3d& e) {
+    const std::size_t na = a.hull_L.size(), nb = b.hull_L.size();
+    for (std::size_t i = 0; i < na; ++i) p_W_a_[i] = X_WLa * a.hull_L[i];
+    for (std::size_t i = 0; i < nb; ++i) p_W_b_[i] = X_WLb * b.hull_L[i];
+    return backend_detail::separationAlong(std::span<const Vector3d>(p_W_a_.data(), na), a.radius,
+                                           std::span<const Vector3d>(p_W_b_.data(), nb), b.radius, e);
+  }
+
   /// Best safe-side result over the candidate directions plus deterministic fallbacks (the
   /// centroid direction, the world axes), each tried with both signs.
   PairDistance fromDirections(const FclVolume& a, const Eigen::Isometry3d& X_WLa, const FclVolume& b,
-                              const Eigen::Isometry3d& X_WLb, std::array<Vector3d, 6>& candidates,
+                              const Eigen::Isometry3d& X_WLb, std::array<Vector3d, 7>& candidates,
                               std::size_t count, const Vector3d* pos) {
     const std::size_t na = a.hull_L.size(), nb = b.hull_L.size();
     for (std::size_t i = 0; i < na; ++i) p_W_a_[i] = X_WLa * a.hull_L[i];
