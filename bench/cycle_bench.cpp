@@ -1,28 +1,33 @@
-// Cycle/<implementation>: one whole control cycle (steps 1-12 of DESIGN.md: kinematics,
-// distances of every checked pair, the n_p closest, dynamics, fields, damping, admittance,
-// commanded torques, emergency logic) on the standard workload, for every registered pipeline
-// implementation with the reference backends, in one run. Target on the robot: <= 250 us.
+// Cycle/<implementation>[/distance=NAME][/dynamics=NAME]: one whole control cycle (steps 1-12 of
+// DESIGN.md: kinematics, distances of every checked pair, the n_p closest, dynamics, fields,
+// damping, admittance, commanded torques, emergency logic) on the standard workload, in one run:
+//   Cycle/<implementation>          each registered pipeline implementation with its own distance
+//                                   backend ("reference" -> reference, "optimized" -> optimized)
+//                                   and the reference dynamics;
+//   Cycle/reference/distance=NAME   the reference pipeline with every other distance backend;
+//   Cycle/reference/dynamics=NAME   the reference pipeline with every other dynamics backend.
+// Target on the robot: <= 250 us.
 //
 // Velocities: a fixed, seeded q_dot per configuration (normal, sigma 0.3 rad/s), so that the
 // damping and energy terms are exercised. reset() before each step keeps a braked configuration
 // from latching the next ones (reset is a few stores; the brake path computes the full cycle).
+#include <algorithm>
 #include <memory>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "sca/dynamics.hpp"
 #include "sca/pipeline.hpp"
 #include "support/bench_common.hpp"
 
 namespace {
 
-void cycle(benchmark::State& state, const std::string& implementation) {
+void cycle(benchmark::State& state, const sca::PipelineOptions& options) {
   const sca::bench::BenchContext& ctx = sca::bench::context();
   const sca::Model& model = ctx.model;
   std::unique_ptr<sca::Pipeline> pipeline;
   try {
-    sca::PipelineOptions options;
-    options.implementation = implementation;
     pipeline = sca::makePipeline(model, options);
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());
@@ -53,8 +58,29 @@ void cycle(benchmark::State& state, const std::string& implementation) {
 
 int main(int argc, char** argv) {
   sca::bench::initialize(&argc, argv);
+  auto add = [](const std::string& name, const sca::PipelineOptions& options) {
+    benchmark::RegisterBenchmark(name.c_str(), cycle, options)->Unit(benchmark::kMicrosecond);
+  };
+  std::vector<std::string> distance_names;
+  for (const auto& d : sca::distanceBackends()) distance_names.push_back(d.name);
+  auto has = [&](const std::string& n) { return std::find(distance_names.begin(), distance_names.end(), n) != distance_names.end(); };
   for (const auto& p : sca::pipelineImplementations()) {
-    benchmark::RegisterBenchmark(("Cycle/" + p.name).c_str(), cycle, p.name)->Unit(benchmark::kMicrosecond);
+    sca::PipelineOptions options;
+    options.implementation = p.name;
+    options.distance_backend = has(p.name) ? p.name : "reference";
+    add("Cycle/" + p.name, options);
+  }
+  for (const auto& d : distance_names) {
+    if (d == "reference") continue;
+    sca::PipelineOptions options;
+    options.distance_backend = d;
+    add("Cycle/reference/distance=" + d, options);
+  }
+  for (const auto& d : sca::dynamicsBackends()) {
+    if (d.name == "reference") continue;
+    sca::PipelineOptions options;
+    options.dynamics_backend = d.name;
+    add("Cycle/reference/dynamics=" + d.name, options);
   }
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -34,7 +34,7 @@ std::string model(const std::string& name) { return (sca::test::modelsDir() / na
 TEST(Cli, HelpOnEverySubcommand) {
   const CliRun top = run("--help");
   EXPECT_EQ(top.status, 0);
-  for (const std::string cmd : {"info", "pose", "dynamics", "distance"}) {
+  for (const std::string cmd : {"info", "pose", "dynamics", "distance", "cycle"}) {
     EXPECT_NE(top.out.find(cmd), std::string::npos) << top.out;
     const CliRun r = run(cmd + " --help");
     EXPECT_EQ(r.status, 0) << cmd;
@@ -107,6 +107,23 @@ TEST(Cli, DistanceListsTheNpClosestPairsAscending) {
   for (std::size_t at = all.out.find("\"volume_a\""); at != std::string::npos; at = all.out.find("\"volume_a\"", at + 1)) ++all_pairs;
   EXPECT_EQ(all_pairs, 302u);
   EXPECT_EQ(run("distance " + model("justin") + " --backend nosuch").status, 2);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Cli, CycleOnArmsCrossedGivesFiniteTorquesWithActivePairs) {
+  const CliRun r = run("cycle " + model("justin") + " --config arms_crossed --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (const char* key : {"\"mode\":\"normal\"", "\"tau_coll\":[", "\"tau_cmd\":[", "\"q_d\":[", "\"pairs\":[",
+                          "\"volume_a\"", "\"volume_b\"", "\"distance\"", "\"force\"", "\"damping\"",
+                          "\"reflected_mass_a\"", "\"reflected_mass_b\"", "\"e_pair\"", "\"d_ke\"", "\"d_os\"",
+                          "\"action\":\"field\""})
+    EXPECT_NE(r.out.find(key), std::string::npos) << key << "\n" << r.out.substr(0, 400);
+  EXPECT_EQ(r.out.find("null"), std::string::npos) << "a non-finite number was printed";
+  const CliRun bad = run("cycle " + model("justin") + " --qd 1,2");
+  EXPECT_EQ(bad.status, 2) << bad.out;
 }
 
 }  // namespace
