@@ -17,12 +17,8 @@ int runCycle(const ParsedArgs& args, std::ostream& out) {
   if (auto v = args.value("implementation")) options.implementation = *v;
   if (auto v = args.value("distance-backend")) options.distance_backend = *v;
   if (auto v = args.value("dynamics-backend")) options.dynamics_backend = *v;
-  std::unique_ptr<Pipeline> pipeline;
-  try {
-    pipeline = makePipeline(model, options);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
+  // An unknown name throws std::invalid_argument: main reports it as a usage error (status 2).
+  const std::unique_ptr<Pipeline> pipeline = makePipeline(model, options);
   CycleInput in;
   in.q = selectConfiguration(model, args);
   in.qd = Eigen::VectorXd::Zero(model.dof());

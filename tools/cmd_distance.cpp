@@ -16,12 +16,8 @@ int runDistance(const ParsedArgs& args, std::ostream& out) {
   const Model model = loadModel(args.positional[0]);
   const Eigen::VectorXd q = selectConfiguration(model, args);
   const std::string backend_name = args.value("backend").value_or("reference");
-  std::unique_ptr<DistanceBackend> backend;
-  try {
-    backend = makeDistanceBackend(backend_name, model);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
+  // An unknown name throws std::invalid_argument: main reports it as a usage error (status 2).
+  const std::unique_ptr<DistanceBackend> backend = makeDistanceBackend(backend_name, model);
   std::vector<Eigen::Isometry3d> X_WL(model.kinematics.links.size());
   computeLinkPoses(model, q, X_WL);
   std::vector<PairDistance> all(model.checked_pairs.size());

@@ -16,12 +16,8 @@ int runDynamics(const ParsedArgs& args, std::ostream& out) {
   const Model model = loadModel(args.positional[0]);
   const Eigen::VectorXd q = selectConfiguration(model, args);
   const std::string backend_name = args.value("backend").value_or("reference");
-  std::unique_ptr<DynamicsBackend> backend;
-  try {
-    backend = makeDynamicsBackend(backend_name, model);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
+  // An unknown name throws std::invalid_argument: main reports it as a usage error (status 2).
+  const std::unique_ptr<DynamicsBackend> backend = makeDynamicsBackend(backend_name, model);
   const auto n = model.dof();
   Eigen::MatrixXd M(n, n);
   Eigen::VectorXd g(n);
