@@ -152,6 +152,46 @@ TEST(OptimizedDistance, TransformKernelsMatchEigenBitwise) {
   }
 }
 
+// The AVX2 GJK kernel differs from the scalar one only in the support search: bitwise results,
+// including ties (boxes in axis-aligned poses, repeated points) and hulls of 3..16 points.
+TEST(OptimizedDistance, GjkKernelsAgreeBitwise) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-0.2, 0.2);
+  std::uniform_int_distribution<int> grid(-2, 2);
+  int compared = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const int n_a = 1 + trial % 16, n_b = 1 + (trial / 16) % 12;
+    std::vector<double> a(3 * 16 + 12), b(3 * 16 + 12);  // x | y | z blocks, padded to 4
+    const int pad_a = (n_a + 3) / 4 * 4, pad_b = (n_b + 3) / 4 * 4;
+    const double shift = trial % 3 == 0 ? 0.05 : 0.5;  // overlapping or apart
+    auto fill = [&](std::vector<double>& h, int n, int pad, double dx) {
+      for (int k = 0; k < pad; ++k)
+        for (int c = 0; c < 3; ++c) {
+          const double coord = trial % 2 ? 0.05 * grid(rng) : u(rng);  // grid: many ties
+          h[c * 16 + k] = k < n ? coord + (c == 0 ? dx : 0.0) : h[c * 16];
+        }
+    };
+    fill(a, n_a, pad_a, 0.0);
+    fill(b, n_b, pad_b, shift);
+    const optimized::Hull ha{a.data(), a.data() + 16, a.data() + 32, n_a};
+    const optimized::Hull hb{b.data(), b.data() + 16, b.data() + 32, n_b};
+    const optimized::CoreResult s = optimized::gjk_scalar::gjk(ha, hb);
+    const optimized::CoreResult v = optimized::gjkCores(ha, hb);
+    const std::string what = "trial " + std::to_string(trial) + " kernel " + optimized::gjkKernelName();
+    EXPECT_EQ(s.distance, v.distance) << what;
+    EXPECT_EQ(s.p_a.x, v.p_a.x) << what;
+    EXPECT_EQ(s.p_a.y, v.p_a.y) << what;
+    EXPECT_EQ(s.p_a.z, v.p_a.z) << what;
+    EXPECT_EQ(s.p_b.x, v.p_b.x) << what;
+    EXPECT_EQ(s.p_b.y, v.p_b.y) << what;
+    EXPECT_EQ(s.p_b.z, v.p_b.z) << what;
+    EXPECT_EQ(s.intersecting, v.intersecting) << what;
+    EXPECT_EQ(s.converged, v.converged) << what;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 4000);
+}
+
 TEST(OptimizedDistance, SwappingVolumesMirrorsTheResult) {
   // Same volumes on both links: pair (x0, y1) and (y0, x1) at X_WL[1] = identity are mirrors
   // when also swapping which link moves; checked through a random pose and its inverse.

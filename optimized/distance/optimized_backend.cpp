@@ -10,17 +10,25 @@ namespace sca::optimized {
 static_assert(sizeof(Eigen::Isometry3d) == 16 * sizeof(double), "Isometry3d stores a 4x4 column-major matrix");
 
 OptimizedDistanceBackend::OptimizedDistanceBackend(const Model& model)
-    : link_count_(model.kinematics.links.size()), transform_(selectTransformKernel()) {
+    : link_count_(model.kinematics.links.size()), transform_(selectTransformKernel()), gjk_(selectGjkKernel()) {
   std::vector<std::int32_t> first(model.volumes.size());
   for (std::size_t v = 0; v < model.volumes.size(); ++v) {
     const CollisionVolume& vol = model.volumes[v];
-    first[v] = static_cast<std::int32_t>(x_L_.size());
-    for (const Eigen::Vector3d& p : vol.p_L) {
+    // Hulls of 3+ points (the GJK's) start on a multiple of 4 and are padded to one with copies
+    // of their point 0 (same link: bitwise the same world point), for the 4-wide support search.
+    const bool padded = vol.p_L.size() >= 3;
+    auto push = [&](const Eigen::Vector3d& p, std::int32_t link) {
       x_L_.push_back(p.x());
       y_L_.push_back(p.y());
       z_L_.push_back(p.z());
-      pose_offset_.push_back(16 * vol.link);
-    }
+      pose_offset_.push_back(16 * link);
+    };
+    if (padded)
+      while (x_L_.size() % 4 != 0) push(Eigen::Vector3d::Zero(), 0);
+    first[v] = static_cast<std::int32_t>(x_L_.size());
+    for (const Eigen::Vector3d& p : vol.p_L) push(p, vol.link);
+    if (padded)
+      while (x_L_.size() % 4 != 0) push(vol.p_L.front(), vol.link);
   }
   while (x_L_.size() % 4 != 0) {  // padding for the 4-wide kernel: the root's pose, point 0
     x_L_.push_back(0.0);
@@ -81,7 +89,7 @@ void OptimizedDistanceBackend::computeDistances(std::span<const Eigen::Isometry3
     closestSegmentSegment(point(p.off_a), point(p.off_a + 1), point(p.off_b), point(p.off_b + 1), c_a, c_b);
     write(p, separatedOrPenetrating(c_a, c_b), out[p.out]);
   }
-  for (const PairRecord& p : hull_) write(p, gjkCores(hull(p.off_a, p.n_a), hull(p.off_b, p.n_b)), out[p.out]);
+  for (const PairRecord& p : hull_) write(p, gjk_(hull(p.off_a, p.n_a), hull(p.off_b, p.n_b)), out[p.out]);
 }
 
 namespace {

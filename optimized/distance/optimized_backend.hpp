@@ -6,9 +6,9 @@
 ///    structure-of-arrays form (padded to a multiple of 4), and the checked pairs grouped by
 ///    pair type with the volumes' offsets, counts and radii stored in the pair record.
 ///  - (2) one vectorized pass over all points (AVX2 by runtime dispatch, scalar fallback;
-///    bitwise the reference's world points).
+///    bitwise the reference's world points). Hulls of 3+ points are padded to blocks of 4.
 ///  - (3)-(5) exact closed forms for point-point, point-segment and segment-segment cores (the
-///    spheres and capsules of the model), a lean GJK for hulls of 3+ points, and the penetration
+///    spheres and capsules of the model), a lean GJK for hulls of 3+ points (AVX2 support search by runtime dispatch), and the penetration
 ///    stage with the reference's conventions when cores intersect.
 /// Exact (to the tolerances of ssv_query.hpp) for every swept-sphere pair. Allocation-free after
 /// construction; one instance per thread.
@@ -57,6 +57,7 @@ class OptimizedDistanceBackend final : public DistanceBackend {
   std::vector<double> x_W_, y_W_, z_W_;      ///< the same in the world frame, per call (2)
   std::vector<PairRecord> pp_, ps_, ss_, hull_;  ///< ps_: a is the point (swapped flagged by n_a)
   TransformKernel transform_ = nullptr;
+  GjkKernel gjk_ = nullptr;
   EpaStorage epa_;
 };
 

@@ -1,4 +1,4 @@
-// Lean GJK (fixed simplex, Voronoi-region sub-algorithm) and the penetration stage on raw doubles.
+// The penetration stage on raw doubles, and the choice of GJK kernel (gjk_kernel.inc).
 #include "optimized/distance/ssv_query.hpp"
 
 #include <algorithm>
@@ -43,23 +43,6 @@ inline double segmentNearest(const V3& wi, const V3& wj, double& t) {
   const double ee = norm2(e);
   t = ee > std::numeric_limits<double>::min() ? clamp01(-dot(wi, e) / ee) : 0.0;
   return norm2(wi + t * e);
-}
-
-// Reduces a 2-simplex (segment) to the feature nearest the origin; returns v.
-V3 reduceSegment(Simplex& s) {
-  double t = 0.0;
-  segmentNearest(s.w[0], s.w[1], t);
-  if (t <= 0.0) {
-    compact(s, {0}, {1.0});
-    return s.w[0];
-  }
-  if (t >= 1.0) {
-    compact(s, {1}, {1.0});
-    return s.w[0];
-  }
-  s.lambda[0] = 1.0 - t;
-  s.lambda[1] = t;
-  return (1.0 - t) * s.w[0] + t * s.w[1];
 }
 
 // Triangle (Ericson 5.1.5 with p = origin); a degenerate (collinear) triangle takes the best of
@@ -135,65 +118,6 @@ V3 reduceTriangle(Simplex& s) {
   s.lambda[1] = v;
   s.lambda[2] = w;
   return a + v * ab + w * ac;
-}
-
-// Tetrahedron: the origin inside (nondegenerate) -> weights by Cramer's rule; otherwise the best
-// of the faces the origin lies outside of (all four when the tetrahedron is flat).
-V3 reduceTetrahedron(Simplex& s, bool& inside) {
-  inside = false;
-  const V3 y0 = s.w[0];
-  const V3 e1 = s.w[1] - y0, e2 = s.w[2] - y0, e3 = s.w[3] - y0;
-  const double det = dot(cross(e1, e2), e3);
-  const double scale = std::sqrt(norm2(e1) * norm2(e2) * norm2(e3));
-  const bool flat = !(std::abs(det) > 1e-10 * scale);
-  if (!flat) {
-    const double mu1 = -dot(cross(y0, e2), e3) / det;
-    const double mu2 = -dot(cross(e1, y0), e3) / det;
-    const double mu3 = -dot(cross(e1, e2), y0) / det;
-    const double mu0 = 1.0 - mu1 - mu2 - mu3;
-    if (mu0 >= 0.0 && mu1 >= 0.0 && mu2 >= 0.0 && mu3 >= 0.0) {
-      inside = true;
-      s.lambda = {mu0, mu1, mu2, mu3};
-      return mu0 * y0 + mu1 * s.w[1] + mu2 * s.w[2] + mu3 * s.w[3];
-    }
-  }
-  // Faces opposite vertex k; the origin is outside a face when barycentric mu_k < 0.
-  const int faces[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
-  Simplex best;
-  double best_n2 = kInf;
-  V3 best_v{0, 0, 0};
-  for (int pass = flat ? 1 : 0; pass < 2 && best.size == 0; ++pass)
-  for (int k = 0; k < 4; ++k) {
-    if (pass == 0) {
-      // Sign test: origin and vertex k on opposite sides of the face plane.
-      const V3 fa = s.w[faces[k][0]], fb = s.w[faces[k][1]], fc = s.w[faces[k][2]];
-      const V3 n = cross(fb - fa, fc - fa);
-      const double sign_o = dot(-fa, n), sign_k = dot(s.w[k] - fa, n);
-      if (!(sign_o * sign_k < 0.0)) continue;
-    }
-    Simplex f;
-    for (const int i : faces[k]) f.set(f.size++, s.w[i], s.ia[i], s.ib[i]);
-    const V3 v = reduceTriangle(f);
-    const double n2 = norm2(v);
-    if (n2 < best_n2) {
-      best_n2 = n2;
-      best = f;
-      best_v = v;
-    }
-  }
-  // Pass 1 (flat tetrahedron, or rounding put the origin outside no face): every face.
-  s = best;
-  return best_v;
-}
-
-V3 reduceToNearest(Simplex& s, bool& inside) {
-  inside = false;
-  switch (s.size) {
-    case 1: s.lambda[0] = 1.0; return s.w[0];
-    case 2: return reduceSegment(s);
-    case 3: return reduceTriangle(s);
-    default: return reduceTetrahedron(s, inside);
-  }
 }
 
 inline std::int32_t supportMax(const Hull& h, V3 d) {
@@ -440,69 +364,23 @@ Penetration penetration(const Hull& a, const Hull& b, const CoreResult& core, Ep
 
 }  // namespace
 
-CoreResult gjkCores(const Hull& a, const Hull& b) {
-  Simplex s;
-  s.set(0, b[0] - a[0], 0, 0);
-  s.lambda[0] = 1.0;
-  s.size = 1;
-  V3 v = s.w[0];
-  double lower = 0.0;
-  bool intersecting = false, converged = false;
-  for (int it = 1; it <= kGjkMaxIterations; ++it) {
-    const double vv = norm2(v);
-    if (vv <= kIntersectTol * kIntersectTol) {
-      intersecting = converged = true;
-      break;
-    }
-    const std::int32_t ia = supportMax(a, v);
-    const std::int32_t ib = supportMax(b, -v);
-    const V3 w = b[ib] - a[ia];
-    const double v_norm = std::sqrt(vv);
-    lower = std::max(lower, dot(w, v) / v_norm);
-    if (v_norm - lower <= kGjkAbsTol + kGjkRelTol * v_norm || s.contains(ia, ib)) {
-      converged = true;
-      break;
-    }
-    Simplex next = s;
-    next.set(next.size++, w, ia, ib);
-    bool inside = false;
-    const V3 v_next = reduceToNearest(next, inside);
-    if (!inside && !(norm2(v_next) < vv)) {
-      converged = true;
-      break;
-    }
-    s = next;
-    v = v_next;
-    if (inside) {
-      intersecting = converged = true;
-      break;
-    }
-  }
-  CoreResult r;
-  r.p_a = r.p_b = {0, 0, 0};
-  for (int k = 0; k < s.size; ++k) {
-    r.p_a = r.p_a + s.lambda[k] * a[s.ia[k]];
-    r.p_b = r.p_b + s.lambda[k] * b[s.ib[k]];
-  }
-  r.intersecting = intersecting;
-  r.converged = converged;
-  r.distance = intersecting ? 0.0 : (converged ? std::sqrt(norm2(v)) : std::max(lower, 0.0));
-  return r;
+GjkKernel selectGjkKernel() {
+#if defined(__x86_64__) || defined(__i386__)
+  if (__builtin_cpu_supports("avx2")) return &gjk_avx2::gjk;
+#endif
+  return &gjk_scalar::gjk;
 }
 
-SsvResult finishSsv(const Hull& a, double r_a, const Hull& b, double r_b, const CoreResult& core, EpaStorage& epa) {
+const char* gjkKernelName() { return selectGjkKernel() == &gjk_scalar::gjk ? "scalar" : "avx2"; }
+
+CoreResult gjkCores(const Hull& a, const Hull& b) {
+  static const GjkKernel kernel = selectGjkKernel();
+  return kernel(a, b);
+}
+
+SsvResult penetratingSsv(const Hull& a, double r_a, const Hull& b, double r_b, const CoreResult& core,
+                         EpaStorage& epa) {
   SsvResult out;
-  const V3 v = core.p_b - core.p_a;
-  const double v_norm = std::sqrt(norm2(v));
-  if (!core.intersecting && v_norm > kIntersectTol) {
-    const V3 e = (1.0 / v_norm) * v;           // (4)
-    out.distance = core.distance - r_a - r_b;  // (3)
-    out.p_a = core.p_a + r_a * e;              // (4)
-    out.p_b = core.p_b - r_b * e;              // (5)
-    out.e = e;
-    out.status = core.converged ? QueryStatus::kSeparated : QueryStatus::kNotConverged;
-    return out;
-  }
   const Penetration p = penetration(a, b, core, epa, r_a, r_b);
   out.distance = -p.depth - r_a - r_b;
   out.e = p.e;

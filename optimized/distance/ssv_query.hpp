@@ -45,6 +45,8 @@ inline double norm2(V3 a) { return dot(a, a); }
 inline double clamp01(double t) { return t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t); }
 
 /// The generating points of one volume in the world frame: SoA views into the backend's arrays.
+/// A hull of 3+ points must be readable up to n rounded up to a multiple of 4, the padding
+/// holding copies of point 0 (the GJK support search reads whole blocks of 4).
 struct Hull {
   const double* x;
   const double* y;
@@ -132,11 +134,42 @@ struct EpaStorage {
   int vertex_count = 0, face_count = 0, horizon_count = 0;
 };
 
-/// GJK on conv(a) and conv(b) (any point counts >= 1).
+/// GJK on conv(a) and conv(b) (any point counts >= 1; see Hull for the padding). Same
+/// termination rule and tolerances as the reference; the kernels differ only in the support search.
+using GjkKernel = CoreResult (*)(const Hull& a, const Hull& b);
+namespace gjk_scalar {
+CoreResult gjk(const Hull& a, const Hull& b);
+}
+namespace gjk_avx2 {
+CoreResult gjk(const Hull& a, const Hull& b);  ///< x86 only; call only where the CPU has AVX2
+}
+/// The fastest kernel this CPU runs (AVX2 support search when available, else scalar).
+GjkKernel selectGjkKernel();
+const char* gjkKernelName();  ///< "avx2" or "scalar"
+/// selectGjkKernel()(a, b).
 CoreResult gjkCores(const Hull& a, const Hull& b);
 
 /// Swept-sphere result from core closest points (3)-(5); when the cores intersect, runs the
 /// penetration stage (same conventions as the reference's penetrationDepth).
-SsvResult finishSsv(const Hull& a, double r_a, const Hull& b, double r_b, const CoreResult& core, EpaStorage& epa);
+/// The penetration branch of finishSsv (out of line: rare).
+SsvResult penetratingSsv(const Hull& a, double r_a, const Hull& b, double r_b, const CoreResult& core,
+                         EpaStorage& epa);
+
+inline SsvResult finishSsv(const Hull& a, double r_a, const Hull& b, double r_b, const CoreResult& core,
+                           EpaStorage& epa) {
+  const V3 v = core.p_b - core.p_a;
+  const double v_norm = std::sqrt(norm2(v));
+  if (!core.intersecting && v_norm > kIntersectTol) {
+    SsvResult out;
+    const V3 e = (1.0 / v_norm) * v;           // (4)
+    out.distance = core.distance - r_a - r_b;  // (3)
+    out.p_a = core.p_a + r_a * e;              // (4)
+    out.p_b = core.p_b - r_b * e;              // (5)
+    out.e = e;
+    out.status = core.converged ? QueryStatus::kSeparated : QueryStatus::kNotConverged;
+    return out;
+  }
+  return penetratingSsv(a, r_a, b, r_b, core, epa);
+}
 
 }  // namespace sca::optimized
