@@ -137,21 +137,13 @@ TEST_P(DistanceEquivalence, MatchesReferenceOnSeededConfigurations) {
       double e_p = std::max((r.p_W_a - o.p_W_a).norm(), (r.p_W_b - o.p_W_b).norm());
       if (e_p > tol.point_m && validWitnesses(model, vp, X_WL, o, tol.point_m)) e_p = 0.0;  // non-unique pair
       const double e_e = (r.e_W - o.e_W).norm();
-      // A closest pair that is not unique (parallel features: Baxter's gripper fingers) may be
-      // reported as another pair of the same set: both points shifted by the same vector
-      // perpendicular to e, same distance and direction. Counted apart, not as a point error.
-      const Eigen::Vector3d shift_a = o.p_W_a - r.p_W_a, shift_b = o.p_W_b - r.p_W_b;
-      const bool translated = e_p > tol.point_m && (shift_a - shift_b).norm() <= tol.point_m &&
-                              std::abs(shift_a.dot(r.e_W)) <= tol.point_m && r.status == DistanceStatus::kSeparated;
-      if (translated) ++worst()[GetParam() + " " + type + " non-unique"].count;
       Worst& w = worst()[GetParam() + " " + type];
       w.distance = std::max(w.distance, e_d);
-      if (!translated) w.point = std::max(w.point, e_p);
+      w.point = std::max(w.point, e_p);
       w.direction = std::max(w.direction, e_e);
       ++w.count;
-      const bool ok = e_d <= tol.distance_m && (e_p <= tol.point_m || translated) && e_e <= tol.direction &&
-                      r.status == o.status && o.p_W_a.allFinite() && o.p_W_b.allFinite() &&
-                      std::abs(o.e_W.norm() - 1.0) < 1e-12;
+      const bool ok = e_d <= tol.distance_m && e_p <= tol.point_m && e_e <= tol.direction && r.status == o.status &&
+                      o.p_W_a.allFinite() && o.p_W_b.allFinite() && std::abs(o.e_W.norm() - 1.0) < 1e-12;
       if (!ok) {
         ++failures;
         ADD_FAILURE() << "config " << k << " pair " << i << " (" << model.volumes[vp.a].name << ", "
