@@ -135,14 +135,18 @@ TEST_P(DistanceEquivalence, MatchesReferenceOnSeededConfigurations) {
       const Tolerance& tol = kTolerance.at(type);
       const double e_d = std::abs(r.distance - o.distance);
       double e_p = std::max((r.p_W_a - o.p_W_a).norm(), (r.p_W_b - o.p_W_b).norm());
-      if (e_p > tol.point_m && validWitnesses(model, vp, X_WL, o, tol.point_m)) e_p = 0.0;  // non-unique pair
+      const bool non_unique = e_p > tol.point_m && validWitnesses(model, vp, X_WL, o, tol.point_m);
+      if (non_unique) e_p = 0.0;  // non-unique pair
       const double e_e = (r.e_W - o.e_W).norm();
-      Worst& w = worst()[GetParam() + " " + type];
+      // Two valid witness pairs of (nearly) parallel segments ~1 m apart may differ in direction
+      // by ~(point tolerance) / d' (Baxter long run: 7.6e-9): their own, looser bound, reported apart.
+      Worst& w = worst()[GetParam() + " " + type + (non_unique ? " non-unique" : "")];
+      const double direction_tol = non_unique ? 1e-7 : tol.direction;
       w.distance = std::max(w.distance, e_d);
       w.point = std::max(w.point, e_p);
       w.direction = std::max(w.direction, e_e);
       ++w.count;
-      const bool ok = e_d <= tol.distance_m && e_p <= tol.point_m && e_e <= tol.direction && r.status == o.status &&
+      const bool ok = e_d <= tol.distance_m && e_p <= tol.point_m && e_e <= direction_tol && r.status == o.status &&
                       o.p_W_a.allFinite() && o.p_W_b.allFinite() && std::abs(o.e_W.norm() - 1.0) < 1e-12;
       if (!ok) {
         ++failures;
