@@ -172,6 +172,16 @@ TEST(ControllerMath, ImmovablePointGivesTheOtherMass) {
   EXPECT_EQ(pairKineticEnergy(0.0, -1.0, 0.0, 0.5), 1.0);  // 1/2 * 2 kg * 1 m/s^2
 }
 
+TEST(ControllerMath, ApproachingHasADeadbandForRoundingNoise) {
+  // Sign convention of DESIGN.md: approaching means d_dot_i > 0 or d_dot_j < 0.
+  EXPECT_TRUE(isApproaching(1e-6, 0.0));
+  EXPECT_TRUE(isApproaching(0.0, -1e-6));
+  EXPECT_FALSE(isApproaching(-1e-6, 1e-6));
+  // Speeds that are zero up to rounding do not count, whatever their sign.
+  EXPECT_FALSE(isApproaching(2e-18, -1e-18));
+  EXPECT_FALSE(isApproaching(kApproachSpeedDeadband, -kApproachSpeedDeadband));
+}
+
 TEST(ControllerMath, PairKineticEnergyCountsOnlyApproachingPoints) {
   const double inv_a = 1.0 / 2.0, inv_b = 1.0 / 4.0;  // M_d,i = 2 kg, M_d,j = 4 kg
   EXPECT_DOUBLE_EQ(pairKineticEnergy(1.0, -1.0, inv_a, inv_b), 0.5 * (2.0 + 4.0));   // both approach

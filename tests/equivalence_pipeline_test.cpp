@@ -86,24 +86,9 @@ int compare(const CycleOutput& r, const CycleOutput& o, const std::string& tag, 
     }
   } mode_check{r, o, what};
   if (r.n_pairs != o.n_pairs) return failures;
-  // "Approaching" (33), (37) is the sign of d_dot_i, d_dot_j: for a contact point whose speed
-  // along e is zero up to rounding (|d_dot| ~ 1e-18 m/s, a point on a joint axis), the two
-  // implementations may see opposite signs, hence another action and mode. Accepted only when
-  // that explains the difference; the configuration is counted apart and not compared further.
-  for (std::size_t k = 0; k < r.n_pairs; ++k) {
-    for (std::size_t j = 0; j < o.n_pairs; ++j) {
-      const PairReport& a = r.pairs[k];
-      const PairReport& b = o.pairs[j];
-      if (a.volume_a != b.volume_a || a.volume_b != b.volume_b || a.action == b.action) continue;
-      const auto noise = [](double x, double y) { return std::abs(x) <= 1e-12 && std::abs(y) <= 1e-12 && (x > 0.0) != (y > 0.0); };
-      const auto noise_neg = [](double x, double y) { return std::abs(x) <= 1e-12 && std::abs(y) <= 1e-12 && (x < 0.0) != (y < 0.0); };
-      if (noise(a.d_dot_a, b.d_dot_a) || noise_neg(a.d_dot_b, b.d_dot_b)) {
-        ++worst()[tag + " (count) approach sign of a ~0 speed"];
-        mode_check.excused = true;
-        return failures - (r.mode != o.mode) - (r.reason != o.reason);
-      }
-    }
-  }
+  // "Approaching" (33), (37) has a deadband (kApproachSpeedDeadband): a contact speed that is zero
+  // up to rounding (|d_dot| ~ 1e-18 m/s, a point on a joint axis) cannot flip the action, so
+  // modes, reasons and actions must agree exactly.
   // Pairs are matched by their volumes: two distance backends may order pairs of equal distance
   // (mirror-symmetric arms) differently, and at the n_p boundary may even pick the other one of
   // two tied pairs. An unmatched pair must tie (within 1e-12 m) with an unmatched pair of the

@@ -72,7 +72,13 @@ inline double overshootDistance(double d_dot_a, double d_dot_b, const OvershootM
   return m.constant + m.per_speed * (s > 0.0 ? s : 0.0);
 }
 
-inline bool isApproaching(double d_dot_a, double d_dot_b) { return d_dot_a > 0.0 || d_dot_b < 0.0; }
+/// Speeds within kApproachSpeedDeadband [m/s] of zero count as not moving: the sign of a
+/// contact-point speed that is zero up to rounding (J q_dot ~ 1e-18 m/s) must not decide
+/// between the field and the brakes. 1e-9 m/s is a nanometre per second.
+inline constexpr double kApproachSpeedDeadband = 1e-9;
+inline bool isApproaching(double d_dot_a, double d_dot_b) {
+  return d_dot_a > kApproachSpeedDeadband || d_dot_b < -kApproachSpeedDeadband;
+}
 
 /// RECONSTRUCTED (37) (DESIGN.md; the paper's equation is missing), as the reference.
 inline PairAction emergencyAction(double d, bool approaching, double d_ke, double d_os, double d_geom,

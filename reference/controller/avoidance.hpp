@@ -86,7 +86,13 @@ inline double closingSpeed(double d_dot_a, double d_dot_b) {
 double overshootDistance(double d_dot_a, double d_dot_b, const OvershootModel& model);
 
 /// "Approaching" in the sense of (33)/(34) and DESIGN.md: d_dot_i > 0 or d_dot_j < 0.
-inline bool isApproaching(double d_dot_a, double d_dot_b) { return d_dot_a > 0.0 || d_dot_b < 0.0; }
+/// Speeds within kApproachSpeedDeadband [m/s] of zero count as not moving: the sign of a
+/// contact-point speed that is zero up to rounding (J q_dot ~ 1e-18 m/s) must not decide
+/// between the field and the brakes. 1e-9 m/s is a nanometre per second.
+inline constexpr double kApproachSpeedDeadband = 1e-9;
+inline bool isApproaching(double d_dot_a, double d_dot_b) {
+  return d_dot_a > kApproachSpeedDeadband || d_dot_b < -kApproachSpeedDeadband;
+}
 
 /// Per-pair emergency decision. RECONSTRUCTION of the paper's eq. (37), which is missing from the
 /// published text; built from Section IV.G as written in DESIGN.md, evaluated every cycle:
