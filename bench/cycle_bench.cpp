@@ -63,11 +63,9 @@ int main(int argc, char** argv) {
   };
   std::vector<std::string> distance_names;
   for (const auto& d : sca::distanceBackends()) distance_names.push_back(d.name);
-  auto has = [&](const std::string& n) { return std::find(distance_names.begin(), distance_names.end(), n) != distance_names.end(); };
   for (const auto& p : sca::pipelineImplementations()) {
     sca::PipelineOptions options;
     options.implementation = p.name;
-    options.distance_backend = has(p.name) ? p.name : "reference";
     add("Cycle/" + p.name, options);
   }
   for (const auto& d : distance_names) {

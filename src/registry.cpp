@@ -34,8 +34,21 @@ std::unique_ptr<DynamicsBackend> makeDynamicsBackend(std::string_view name, cons
 }
 std::vector<BackendInfo> dynamicsBackends() { return listOf<detail::DynamicsRegistry>(); }
 
+PipelineOptions resolveOptions(const PipelineOptions& options) {
+  PipelineOptions resolved = options;
+  auto own = [&](const std::vector<BackendInfo>& known) {
+    for (const auto& b : known)
+      if (b.name == options.implementation) return options.implementation;
+    return std::string("reference");
+  };
+  if (resolved.distance_backend.empty()) resolved.distance_backend = own(distanceBackends());
+  if (resolved.dynamics_backend.empty()) resolved.dynamics_backend = own(dynamicsBackends());
+  return resolved;
+}
+
 std::unique_ptr<Pipeline> makePipeline(const Model& model, const PipelineOptions& options) {
-  return find<detail::PipelineRegistry>("pipeline implementation", options.implementation).make(model, options);
+  const PipelineOptions resolved = resolveOptions(options);
+  return find<detail::PipelineRegistry>("pipeline implementation", resolved.implementation).make(model, resolved);
 }
 std::vector<BackendInfo> pipelineImplementations() { return listOf<detail::PipelineRegistry>(); }
 

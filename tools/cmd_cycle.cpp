@@ -17,6 +17,7 @@ int runCycle(const ParsedArgs& args, std::ostream& out) {
   if (auto v = args.value("implementation")) options.implementation = *v;
   if (auto v = args.value("distance-backend")) options.distance_backend = *v;
   if (auto v = args.value("dynamics-backend")) options.dynamics_backend = *v;
+  options = resolveOptions(options);
   // An unknown name throws std::invalid_argument: main reports it as a usage error (status 2).
   const std::unique_ptr<Pipeline> pipeline = makePipeline(model, options);
   CycleInput in;

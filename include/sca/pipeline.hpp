@@ -89,10 +89,15 @@ struct CycleOutput {
 };
 
 struct PipelineOptions {
-  std::string implementation = "reference";   ///< "reference" or "optimized"
-  std::string distance_backend = "reference";
-  std::string dynamics_backend = "reference";
+  std::string implementation = "reference";  ///< "reference" or "optimized"
+  /// Empty: the implementation's own backend where one of that name exists ("optimized" ->
+  /// the "optimized" distance backend), else "reference". See resolveOptions().
+  std::string distance_backend;
+  std::string dynamics_backend;  ///< empty: as distance_backend, among the dynamics backends
 };
+
+/// The options with empty backend names replaced by the defaults described above.
+PipelineOptions resolveOptions(const PipelineOptions& options);
 
 class Pipeline {
  public:

@@ -18,8 +18,12 @@ constexpr double kImmovableInverseMass = 1e-12;
 
 ReferencePipeline::ReferencePipeline(const Model& model, const PipelineOptions& options)
     : model_(model) {
-  distance_ = makeDistanceBackend(options.distance_backend, model_);
-  dynamics_ = makeDynamicsBackend(options.dynamics_backend, model_);
+  // Empty backend names mean this implementation's defaults (pipeline.hpp, resolveOptions).
+  PipelineOptions resolved = options;
+  resolved.implementation = "reference";
+  resolved = resolveOptions(resolved);
+  distance_ = makeDistanceBackend(resolved.distance_backend, model_);
+  dynamics_ = makeDynamicsBackend(resolved.dynamics_backend, model_);
   torque_dofs_ = model_.torqueDofs();
   position_dofs_ = model_.positionDofs();
   n_p_ = std::min<std::size_t>(static_cast<std::size_t>(std::max(model_.params.n_p, 0)),
