@@ -3,9 +3,14 @@
 set(prefix ${SCA_BINARY_DIR}/test_scratch/consumer/prefix)
 set(build ${SCA_BINARY_DIR}/test_scratch/consumer/build)
 file(REMOVE_RECURSE ${SCA_BINARY_DIR}/test_scratch/consumer)
+# A sanitized libsca needs the sanitizer runtime in the program too.
+set(consumer_flags "")
+if(SCA_SANITIZE)
+  set(consumer_flags "-fsanitize=address,undefined")
+endif()
 foreach(step
     "${CMAKE_COMMAND};--install;${SCA_BINARY_DIR};--prefix;${prefix}"
-    "${CMAKE_COMMAND};-S;${SCA_SOURCE_DIR}/tests/consumer;-B;${build};-DCMAKE_PREFIX_PATH=${prefix};-DCMAKE_BUILD_TYPE=Release"
+    "${CMAKE_COMMAND};-S;${SCA_SOURCE_DIR}/tests/consumer;-B;${build};-DCMAKE_PREFIX_PATH=${prefix};-DCMAKE_BUILD_TYPE=Release;-DCMAKE_CXX_FLAGS=${consumer_flags}"
     "${CMAKE_COMMAND};--build;${build}"
     "${build}/consumer;${prefix}/share/sca/models/panda")
   execute_process(COMMAND ${step} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
