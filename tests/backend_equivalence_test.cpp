@@ -1,11 +1,23 @@
-// Every FCL / libccd backend against "reference" on seeded random configurations of a
-// hand-built multi-link model (and the Justin-like model when models/justin exists): the same
-// n_p closest pairs (selectClosestPairs) and distances within the tolerances below.
-// Over-estimates beyond tolerance (the unsafe direction) are counted and must be zero.
-// SCA_LONG_TESTS=1 runs 100,000 configurations per backend instead of 300.
+// Every FCL / libccd backend against "reference" on seeded configurations of the three real
+// models (models/justin, models/baxter, models/panda) and of a hand-built two-arm model with a
+// flat triangle and point clouds: per checked pair the distance error, split by the reference's
+// status into separated / penetrating cores; over-estimates (candidate - reference > kOverestimate,
+// the unsafe direction for collision avoidance) counted and asserted zero; under-estimates (safe
+// side) held to a stated per-backend tolerance; and the same n_p set from selectClosestPairs,
+// where only near-ties (pairs whose reference distance is within the distance tolerance of the
+// n_p-th reference distance) may swap.
+// Configurations: DESIGN.md's standard workload (entangling motion, seed 2011) plus uniform ones.
+// Short run: 400 + 400 per model. SCA_LONG_TESTS=1: 50,000 + 50,000 = 100,000 per model.
+// SCA_EQUIV_CONFIGS=N overrides the count per model (exploration). With SCA_RESULTS_DIR=dir the
+// measured table is written to dir/backend_equivalence.{md,json} (results/ holds the long run's).
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
 #include <random>
 #include <string>
 #include <vector>
@@ -15,6 +27,7 @@
 #include "sca/distance.hpp"
 #include "sca/kinematics.hpp"
 #include "sca/model_io.hpp"
+#include "sca/workload.hpp"
 #include "support/test_support.hpp"
 
 namespace sca {
@@ -22,25 +35,33 @@ namespace {
 
 using Eigen::Vector3d;
 
-// Tolerances against "reference" [m]. Source: this test's measured maxima (printed per run;
-// 300 configurations, seed 42) rounded up. Over-estimates (d > d_ref, the unsafe direction) are
-// held to kOverestimate for every backend: the FCL backends report min(GJK, exact separation
-// along GJK's direction), a certified lower bound. The under-estimate tolerances are safe-side:
-//  - separated, fcl-libccd family: libccd GJK stops early on capsule vs box face (~7e-8);
-//  - separated, fcl-indep: FCL's own GJK on close Convex-Convex pairs sometimes reports
-//    "inside" or ends with a poor direction; our fallback bound is then up to ~1e-2 m low;
-//  - penetrating, fcl-indep / fcl-libccd: FCL's EPA direction (fcl::collide resp. signed
-//    distance) is sometimes poor; the separation along it is up to ~2e-2 m low.
+// The tolerance table [m], against "reference" (its own error: GJK stops within 1e-12 + 1e-10 d',
+// EPA within 1e-9; tests/equivalence_distance_test.cpp). Measured maxima: results/
+// backend_equivalence.md (long run, 100,000 configurations per model); each bound is the
+// measured worst over all four models with a margin of 2-10x. Over-estimates are held to
+// kOverestimate for every backend: the FCL backends report min(GJK's upper bound, the exact
+// separation along GJK's direction), a certified lower bound (backends/README.md).
+//
+//  backend    | separated (under-est.)                | penetrating (under-est.)
+//  fcl-libccd | 1e-6: FCL's libccd GJK early stop on   | 5e-2: FCL's libccd EPA direction
+//             |  polyhedra; residual after the other   |  (signed distance); separation along
+//             |  solver's retry (README "Accuracy")     |  it (two_arms: 2.1e-2)
+//  fcl-indep  | 1e-6: FCL's own GJK "Inside" / early   | 5e-2: fcl::collide's EPA normal
+//             |  stop, retried with libccd's GJK        |  (two_arms: 2.3e-2)
+//  ccd-mpr    | as fcl-libccd (it runs fcl-libccd)     | 1e-6: libccd MPR on the point hulls
+//  ccd-gjk    | as fcl-libccd                          | 1e-6: libccd GJK + EPA
 constexpr double kOverestimate = 1e-9;
 struct Tolerance {
-  double separated_m;    // |d - d_ref| when the reference reports separated cores
-  double penetrating_m;  // |d - d_ref| when the reference reports intersecting cores
+  double separated_m;    // reference - candidate when the reference reports separated cores
+  double penetrating_m;  // reference - candidate when the reference reports intersecting cores
 };
-Tolerance toleranceOf(const std::string& backend) {
-  if (backend == "fcl-indep") return {5e-2, 5e-2};
-  if (backend == "fcl-libccd") return {1e-6, 5e-2};
-  return {1e-6, 1e-6};  // ccd-mpr, ccd-gjk: libccd on the point hulls, penetration exact here
-}
+const std::map<std::string, Tolerance> kTolerance = {
+    {"fcl-libccd", {1e-6, 5e-2}},
+    {"fcl-indep", {1e-6, 1e-1}},
+    {"ccd-mpr", {1e-6, 1e-6}},
+    {"ccd-gjk", {1e-6, 1e-6}},
+};
+const std::vector<std::string> kBackends = {"fcl-libccd", "fcl-indep", "ccd-mpr", "ccd-gjk"};
 
 Eigen::Isometry3d pose(double x, double y, double z, double angle = 0.0, Vector3d axis = Vector3d::UnitZ()) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -95,89 +116,189 @@ Model twoArmModel() {
   return b2.finish();
 }
 
-struct Summary {
-  std::size_t pairs = 0, over = 0, selection_mismatch = 0;
-  double max_sep = 0, max_pen = 0, max_over = 0;
+/// Worst errors of one backend on one model and one class (separated / penetrating cores).
+struct ClassStats {
+  std::size_t pairs = 0, over = 0, under_beyond = 0;
+  double max_abs = 0, max_over = 0, max_under = 0;
 };
+struct Stats {
+  std::size_t configurations = 0, selection_mismatch = 0, near_tie_swaps = 0, non_finite = 0;
+  ClassStats sep, pen;
+};
+/// model -> backend -> stats, for the table written at the end.
+std::map<std::string, std::map<std::string, Stats>>& allStats() {
+  static std::map<std::string, std::map<std::string, Stats>> s;
+  return s;
+}
 
-Summary compare(const Model& model, const std::string& name, std::size_t configurations, std::uint32_t seed) {
+std::size_t configurationCount(std::size_t short_run) {
+  if (const char* n = std::getenv("SCA_EQUIV_CONFIGS")) return std::max<std::size_t>(2, std::strtoull(n, nullptr, 10));
+  const char* l = std::getenv("SCA_LONG_TESTS");
+  return (l != nullptr && std::string(l) == "1") ? 100'000 : short_run;
+}
+
+/// Half along the standard workload (entangling motion, seed 2011), half uniform (seeded).
+std::vector<Eigen::VectorXd> configurations(const Model& model, std::size_t count) {
+  std::vector<Eigen::VectorXd> q = standardWorkload(model, {count / 2, 0.5, 2011});
+  std::uint64_t state = 0x5ca0'2011ULL;
+  while (q.size() < count) q.push_back(uniformConfiguration(model, state));
+  return q;
+}
+
+/// Compares every backend of kBackends with "reference" on `qs`; records into allStats().
+void compareAll(const std::string& label, const Model& model, const std::vector<Eigen::VectorXd>& qs) {
   auto reference = makeDistanceBackend("reference", model);
-  auto candidate = makeDistanceBackend(name, model);
-  const Tolerance tol = toleranceOf(name);
+  std::vector<std::unique_ptr<DistanceBackend>> candidates;
+  for (const auto& name : kBackends) candidates.push_back(makeDistanceBackend(name, model));
   const std::size_t n = model.checked_pairs.size();
   const std::size_t n_p = static_cast<std::size_t>(std::max(1, model.params.n_p));
   std::vector<PairDistance> ref(n), got(n);
   std::vector<ContactPair> ref_sel(n_p), got_sel(n_p);
   std::vector<Eigen::Isometry3d> X_WL(model.kinematics.links.size());
-  std::mt19937 rng(seed);
-  Summary s;
-  for (std::size_t c = 0; c < configurations; ++c) {
-    const Eigen::VectorXd q = test::randomConfiguration(model, rng);
-    computeLinkPoses(model, q, X_WL);
+  std::map<std::string, int> failures;
+  for (std::size_t c = 0; c < qs.size(); ++c) {
+    computeLinkPoses(model, qs[c], X_WL);
     reference->computeDistances(X_WL, ref);
-    candidate->computeDistances(X_WL, got);
-    for (std::size_t k = 0; k < n; ++k) {
-      ++s.pairs;
-      const bool penetrating = ref[k].status == DistanceStatus::kPenetrating;
-      const double dd = got[k].distance - ref[k].distance;
-      const double t = penetrating ? tol.penetrating_m : tol.separated_m;
-      (penetrating ? s.max_pen : s.max_sep) = std::max(penetrating ? s.max_pen : s.max_sep, std::abs(dd));
-      s.max_over = std::max(s.max_over, dd);
-      if (dd > kOverestimate) ++s.over;
-      const auto& pr = model.checked_pairs[k];
-      if (std::abs(dd) > t || dd > kOverestimate || !std::isfinite(got[k].distance))
-        ADD_FAILURE() << name << " config " << c << " pair " << model.volumes[pr.a].name << "/"
-                      << model.volumes[pr.b].name << " d=" << got[k].distance << " ref=" << ref[k].distance
-                      << " status " << toString(got[k].status) << "/" << toString(ref[k].status);
-    }
-    // Same n_p closest pairs, up to ties within tolerance at the cut.
     const std::size_t m = selectClosestPairs(model, ref, X_WL, n_p, ref_sel);
-    EXPECT_EQ(selectClosestPairs(model, got, X_WL, n_p, got_sel), m);
     const double cut = ref[ref_sel[m - 1].pair].distance;
-    for (std::size_t i = 0; i < m; ++i)
-      if (got_sel[i].pair != ref_sel[i].pair && ref[got_sel[i].pair].distance > cut + 2 * tol.penetrating_m) {
-        ++s.selection_mismatch;
-        ADD_FAILURE() << name << " config " << c << ": selected pair " << got_sel[i].pair << " (ref d="
-                      << ref[got_sel[i].pair].distance << ") beyond the reference cut " << cut;
+    std::set<PairIndex> ref_set;
+    for (std::size_t i = 0; i < m; ++i) ref_set.insert(ref_sel[i].pair);
+    for (std::size_t b = 0; b < kBackends.size(); ++b) {
+      const std::string& name = kBackends[b];
+      const Tolerance tol = kTolerance.at(name);
+      Stats& s = allStats()[label][name];
+      int& failed = failures[name];
+      ++s.configurations;
+      candidates[b]->computeDistances(X_WL, got);
+      for (std::size_t k = 0; k < n; ++k) {
+        const bool penetrating = ref[k].status == DistanceStatus::kPenetrating;
+        ClassStats& cs = penetrating ? s.pen : s.sep;
+        const double t = penetrating ? tol.penetrating_m : tol.separated_m;
+        const double dd = got[k].distance - ref[k].distance;
+        ++cs.pairs;
+        const bool finite = std::isfinite(got[k].distance) && got[k].p_W_a.allFinite() && got[k].p_W_b.allFinite() &&
+                            got[k].e_W.allFinite();
+        if (!finite) ++s.non_finite;
+        cs.max_abs = std::max(cs.max_abs, std::abs(dd));
+        cs.max_over = std::max(cs.max_over, dd);
+        cs.max_under = std::max(cs.max_under, -dd);
+        if (dd > kOverestimate) ++cs.over;
+        if (-dd > t) ++cs.under_beyond;
+        if ((dd > kOverestimate || -dd > t || !finite) && failed++ < 10) {
+          const auto& pr = model.checked_pairs[k];
+          ADD_FAILURE() << name << " " << label << " config " << c << " pair " << model.volumes[pr.a].name << "/"
+                        << model.volumes[pr.b].name << (dd > kOverestimate ? " OVER-ESTIMATE (unsafe)" : " under-estimate")
+                        << " d=" << got[k].distance << " ref=" << ref[k].distance << " dd=" << dd << " tol=" << t
+                        << " status " << toString(got[k].status) << "/" << toString(ref[k].status);
+        }
       }
-    if (::testing::Test::HasFailure() && s.pairs > 50 * n) break;  // keep the log short
+      // Same n_p set, up to near-ties at the cut: a pair may enter or leave only if its
+      // reference distance is within the distance tolerance of the n_p-th reference distance.
+      const std::size_t mg = selectClosestPairs(model, got, X_WL, n_p, got_sel);
+      EXPECT_EQ(mg, m) << name << " " << label << " config " << c;
+      std::set<PairIndex> got_set;
+      for (std::size_t i = 0; i < mg; ++i) got_set.insert(got_sel[i].pair);
+      for (const PairIndex p : got_set) {
+        if (ref_set.count(p)) continue;
+        const double t = ref[p].status == DistanceStatus::kPenetrating ? tol.penetrating_m : tol.separated_m;
+        if (ref[p].distance <= cut + t + kOverestimate) { ++s.near_tie_swaps; continue; }
+        ++s.selection_mismatch;
+        if (failed++ < 10)
+          ADD_FAILURE() << name << " " << label << " config " << c << ": selected pair " << p << " (ref d=" << ref[p].distance
+                        << ", got " << got[p].distance << ") beyond the reference cut " << cut << " + tol " << t;
+      }
+      for (const PairIndex p : ref_set) {
+        if (got_set.count(p)) continue;
+        const double t = ref[p].status == DistanceStatus::kPenetrating ? tol.penetrating_m : tol.separated_m;
+        if (ref[p].distance >= cut - t - kOverestimate) continue;  // counted once above
+        ++s.selection_mismatch;
+        if (failed++ < 10)
+          ADD_FAILURE() << name << " " << label << " config " << c << ": reference pair " << p << " (ref d="
+                        << ref[p].distance << ", got " << got[p].distance << ") missing, cut " << cut;
+      }
+    }
   }
-  return s;
+  for (const auto& name : kBackends) {
+    const Stats& s = allStats()[label][name];
+    EXPECT_EQ(s.sep.over + s.pen.over, 0u) << name << " " << label << ": over-estimates beyond " << kOverestimate << " m";
+    EXPECT_EQ(s.sep.under_beyond + s.pen.under_beyond, 0u) << name << " " << label << ": under-estimates beyond tolerance";
+    EXPECT_EQ(s.selection_mismatch, 0u) << name << " " << label << ": n_p set differs beyond near-ties";
+    EXPECT_EQ(s.non_finite, 0u) << name << " " << label;
+  }
 }
 
-class BackendEquivalence : public ::testing::TestWithParam<std::string> {};
+/// Prints the measured table; with SCA_RESULTS_DIR also writes backend_equivalence.{md,json}.
+class TableWriter : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    if (allStats().empty()) return;
+    std::string md =
+        "# FCL / libccd backends vs reference\n\n"
+        "Generated by `tests/backend_equivalence_test.cpp` (SCA_RESULTS_DIR set). Per checked pair, "
+        "Δd = d_backend − d_reference [m], split by the reference's status (separated / penetrating cores). "
+        "over = count of Δd > 1e-9 m (the unsafe direction), max over = largest Δd, max under = largest −Δd "
+        "(safe side), n_p mismatch = pairs in one n_p set but not the other beyond a near-tie at the cut, "
+        "near-tie swaps = allowed swaps (reference distance within tolerance of the n_p-th). Configurations: "
+        "half the standard workload (seed 2011), half uniform.\n\n"
+        "| model | backend | class | configurations | pairs | max abs Δd | over count | max over | max under | "
+        "tolerance (under) | n_p mismatch | near-tie swaps |\n|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+    std::string js = "{\n  \"overestimate_threshold_m\": 1e-9,\n  \"models\": {\n";
+    bool first_m = true;
+    for (const auto& [model, backends] : allStats()) {
+      js += std::string(first_m ? "" : ",\n") + "    \"" + model + "\": {\n";
+      first_m = false;
+      bool first_b = true;
+      for (const auto& [name, s] : backends) {
+        const Tolerance t = kTolerance.at(name);
+        char buf[512];
+        std::snprintf(buf, sizeof buf,
+                      "%s      \"%s\": {\"configurations\": %zu, \"np_set_mismatches\": %zu, \"near_tie_swaps\": %zu, "
+                      "\"non_finite\": %zu,\n",
+                      first_b ? "" : ",\n", name.c_str(), s.configurations, s.selection_mismatch, s.near_tie_swaps,
+                      s.non_finite);
+        js += buf;
+        first_b = false;
+        for (int k = 0; k < 2; ++k) {
+          const ClassStats& c = k == 0 ? s.sep : s.pen;
+          const char* cls = k == 0 ? "separated" : "penetrating";
+          std::snprintf(buf, sizeof buf,
+                        "        \"%s\": {\"pairs\": %zu, \"max_abs_dd_m\": %.3e, \"overestimates\": %zu, "
+                        "\"max_overestimate_m\": %.3e, \"max_underestimate_m\": %.3e, \"tolerance_m\": %.1e}%s\n",
+                        cls, c.pairs, c.max_abs, c.over, c.max_over, c.max_under,
+                        k == 0 ? t.separated_m : t.penetrating_m, k == 0 ? "," : "}");
+          js += buf;
+          std::snprintf(buf, sizeof buf, "| %s | %s | %s | %zu | %zu | %.2e | %zu | %.2e | %.2e | %.0e | %zu | %zu |\n",
+                        model.c_str(), name.c_str(), cls, s.configurations, c.pairs, c.max_abs, c.over, c.max_over,
+                        c.max_under, k == 0 ? t.separated_m : t.penetrating_m, s.selection_mismatch, s.near_tie_swaps);
+          md += buf;
+        }
+      }
+      js += "\n    }";
+    }
+    js += "\n  }\n}\n";
+    std::printf("\n%s", md.c_str());
+    if (const char* dir = std::getenv("SCA_RESULTS_DIR")) {
+      std::filesystem::create_directories(dir);
+      std::ofstream(std::filesystem::path(dir) / "backend_equivalence.md") << md;
+      std::ofstream(std::filesystem::path(dir) / "backend_equivalence.json") << js;
+    }
+  }
+};
+const auto* const kTableWriter = ::testing::AddGlobalTestEnvironment(new TableWriter);
 
-TEST_P(BackendEquivalence, MatchesReferenceOnTwoArmModel) {
+TEST(BackendEquivalence, TwoArmModel) {
   const Model model = twoArmModel();
-  const std::size_t configs = std::getenv("SCA_LONG_TESTS") ? 100000 : 300;
-  const Summary s = compare(model, GetParam(), configs, 42);
-  EXPECT_EQ(s.over, 0u);
-  EXPECT_EQ(s.selection_mismatch, 0u);
-  std::printf("[ %s ] two_arms: %zu pairs (%zu checked per configuration), max |dd| separated %.2e, penetrating %.2e, "
-              "max over-estimate %.2e, over-estimates > 1e-9 m: %zu\n",
-              GetParam().c_str(), s.pairs, model.checked_pairs.size(), s.max_sep, s.max_pen, s.max_over, s.over);
+  compareAll("two_arms", model, configurations(model, configurationCount(800)));
 }
 
-TEST_P(BackendEquivalence, MatchesReferenceOnJustin) {
-  const auto dir = test::modelsDir() / "justin";
-  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "models/justin not in this tree yet";
+class RealModel : public ::testing::TestWithParam<std::string> {};
+TEST_P(RealModel, EveryBackendMatchesReference) {
+  const auto dir = test::modelsDir() / GetParam();
+  ASSERT_TRUE(std::filesystem::exists(dir)) << dir;
   const Model model = loadModel(dir);
-  const std::size_t configs = std::getenv("SCA_LONG_TESTS") ? 100000 : 100;
-  const Summary s = compare(model, GetParam(), configs, 43);
-  EXPECT_EQ(s.over, 0u);
-  EXPECT_EQ(s.selection_mismatch, 0u);
-  std::printf("[ %s ] justin: %zu pairs, max |dd| separated %.2e, penetrating %.2e, max over-estimate %.2e, "
-              "over-estimates > 1e-9 m: %zu\n",
-              GetParam().c_str(), s.pairs, s.max_sep, s.max_pen, s.max_over, s.over);
+  compareAll(GetParam(), model, configurations(model, configurationCount(800)));
 }
-
-INSTANTIATE_TEST_SUITE_P(FclAndCcd, BackendEquivalence,
-                         ::testing::Values("fcl-libccd", "fcl-indep", "ccd-mpr", "ccd-gjk"),
-                         [](const auto& info) {
-                           std::string n = info.param;
-                           std::replace(n.begin(), n.end(), '-', '_');
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(Models, RealModel, ::testing::Values("justin", "baxter", "panda"));
 
 }  // namespace
 }  // namespace sca

@@ -27,6 +27,9 @@ using backend_detail::CoreKind;
 constexpr double kGjkTolerance = 1e-9;
 /// Below this length a witness-point difference defines no direction [m].
 constexpr double kMinDirectionLength = 1e-12;
+/// Certified gap (GJK upper bound - exact separation along GJK's direction) above which the
+/// other FCL solver is asked too [m]. The reference stops within 1e-12 + 1e-10 d'.
+constexpr double kGapTolerance = 1e-10;
 
 /// One volume as FCL sees it.
 struct FclVolume {
@@ -130,8 +133,13 @@ class FclDistanceBackend final : public DistanceBackend {
   /// Unsigned FCL distance and nearest points; false when penetrating, failed or non-finite.
   bool fclDistance(const fcl::CollisionGeometryd* a, const fcl::Transform3d& X_Wa, const fcl::CollisionGeometryd* b,
                    const fcl::Transform3d& X_Wb, bool is_signed, double* d, Vector3d* p1, Vector3d* p2) const {
+    return fclDistance(solver_, a, X_Wa, b, X_Wb, is_signed, d, p1, p2);
+  }
+  static bool fclDistance(fcl::GJKSolverType solver, const fcl::CollisionGeometryd* a, const fcl::Transform3d& X_Wa,
+                          const fcl::CollisionGeometryd* b, const fcl::Transform3d& X_Wb, bool is_signed, double* d,
+                          Vector3d* p1, Vector3d* p2) {
     try {
-      fcl::DistanceRequestd request(true, is_signed, 0.0, 0.0, kGjkTolerance, solver_);
+      fcl::DistanceRequestd request(true, is_signed, 0.0, 0.0, kGjkTolerance, solver);
       fcl::DistanceResultd result;
       fcl::distance(a, X_Wa, b, X_Wb, request, result);
       *d = result.min_distance;
@@ -162,6 +170,13 @@ class FclDistanceBackend final : public DistanceBackend {
     double post_a = a.post_radius, post_b = b.post_radius;
     bool ok = fclDistance(a.shape.get(), X_WSa, b.shape.get(), X_WSb, false, &d, &p1, &p2) && d > 0.0 &&
               (p2 - p1).norm() > kMinDirectionLength;
+    const bool convex_involved = a.kind >= CoreKind::kPolygon || b.kind >= CoreKind::kPolygon;
+    // fcl-indep quirk: FCL's own GJK reports "Inside" (distance 0 / -1) for some close but
+    // separated Convex pairs (projectTetrahedraOrigin on a flat simplex). Before declaring the
+    // shapes overlapping, ask FCL's libccd GJK, which has no such status for separated hulls.
+    if (!ok && convex_involved && solver_ == fcl::GST_INDEP)
+      ok = fclDistance(fcl::GST_LIBCCD, a.shape.get(), X_WSa, b.shape.get(), X_WSb, false, &d, &p1, &p2) &&
+           d > 0.0 && (p2 - p1).norm() > kMinDirectionLength;
     const bool same_shapes = a.core_shape == a.shape && b.core_shape == b.shape;
     if (!ok && !same_shapes) {
       post_a = a.radius;
@@ -175,14 +190,38 @@ class FclDistanceBackend final : public DistanceBackend {
     if (ok) {
       PairDistance r;
       r.e_W = (p2 - p1).normalized();
-      // GJK approaches the distance from above and stops when it improves by less than its
-      // tolerance: on curved shapes (capsule vs Convex) it over-estimates by up to ~1e-7 m.
-      // The exact separation along its direction is a certified lower bound; report the
-      // smaller, so the backend never errs on the unsafe side (STYLE.md "Errors").
-      r.distance = std::min(d - post_a - post_b, separationAlong(a, X_WLa, b, X_WLb, r.e_W));
+      // GJK approaches the distance from above: d - post_a - post_b (the length of a point of
+      // the Minkowski difference) is an upper bound U. The exact separation along its direction
+      // s(e) is a certified lower bound L; we report L = min(U, s(e)), so GJK's early stop never
+      // shows as an over-estimate (STYLE.md "Errors"). U - L bounds the under-estimate.
+      const double upper = d - post_a - post_b;
+      r.distance = std::min(upper, separationAlong(a, X_WLa, b, X_WLb, r.e_W));
       r.p_W_a = p1 + post_a * r.e_W;
       r.p_W_b = p2 - post_b * r.e_W;
       r.status = DistanceStatus::kSeparated;
+      // Both FCL GJKs can stop with a poor direction on polyhedral cores (libccd's _ccdDist: a
+      // new support point as far from the origin as the estimate; GST_INDEP: a support point
+      // within sqrt(tolerance) of a previous one), leaving U - L up to ~1e-6 (libccd) / 1e-2
+      // (indep). Where the certified gap is open, run the other FCL solver on the same shapes
+      // and keep the larger lower bound (still a certified lower bound; see README.md).
+      if (convex_involved && upper - r.distance > kGapTolerance) {
+        const fcl::GJKSolverType other = solver_ == fcl::GST_LIBCCD ? fcl::GST_INDEP : fcl::GST_LIBCCD;
+        const fcl::CollisionGeometryd* sa = post_a == a.post_radius ? a.shape.get() : a.core_shape.get();
+        const fcl::CollisionGeometryd* sb = post_b == b.post_radius ? b.shape.get() : b.core_shape.get();
+        double d2 = -1.0;
+        Vector3d q1, q2;
+        if (fclDistance(other, sa, X_WSa, sb, X_WSb, false, &d2, &q1, &q2) && d2 > 0.0 &&
+            (q2 - q1).norm() > kMinDirectionLength) {
+          const Vector3d e2 = (q2 - q1).normalized();
+          const double l2 = std::min(d2 - post_a - post_b, separationAlong(a, X_WLa, b, X_WLb, e2));
+          if (l2 > r.distance) {
+            r.distance = l2;
+            r.e_W = e2;
+            r.p_W_a = q1 + post_a * e2;
+            r.p_W_b = q2 - post_b * e2;
+          }
+        }
+      }
       return r;
     }
     // 3. The cores intersect (d' = 0): a direction from FCL's penetration query on the cores,
