@@ -44,6 +44,9 @@ struct FclVolume {
   Vector3d centroid_L = Vector3d::Zero();
   Vector3d axis_L = Vector3d::Zero();  ///< segment direction (kSegment) or plane normal (kPolygon)
   std::vector<Vector3d> face_normals_L;  ///< outward face normals (kPolyhedron): candidate directions
+  /// Sphere / capsule volumes: the same shape with radius r/4 and r/32 (else = shape).
+  std::array<std::shared_ptr<fcl::CollisionGeometryd>, 2> shrunk;
+  std::array<double, 2> shrunk_radius{};
 };
 
 FclVolume makeFclVolume(const CollisionVolume& v) {
@@ -61,6 +64,10 @@ FclVolume makeFclVolume(const CollisionVolume& v) {
     case CoreKind::kPoint:  // exact: sphere of radius r about the point
       out.shape = std::make_shared<fcl::Sphered>(v.radius);
       out.core_shape = std::make_shared<fcl::Sphered>(0.0);
+      for (int k = 0; k < 2; ++k) {
+        out.shrunk_radius[k] = v.radius / (k == 0 ? 4.0 : 32.0);
+        out.shrunk[k] = std::make_shared<fcl::Sphered>(out.shrunk_radius[k]);
+      }
       out.X_LS.translation() = core.vertices[0];
       break;
     case CoreKind::kSegment: {  // exact: FCL's capsule is centred, along its local z
@@ -68,6 +75,10 @@ FclVolume makeFclVolume(const CollisionVolume& v) {
       const double length = (b - a).norm();
       out.shape = std::make_shared<fcl::Capsuled>(v.radius, length);
       out.core_shape = std::make_shared<fcl::Capsuled>(0.0, length);
+      for (int k = 0; k < 2; ++k) {
+        out.shrunk_radius[k] = v.radius / (k == 0 ? 4.0 : 32.0);
+        out.shrunk[k] = std::make_shared<fcl::Capsuled>(out.shrunk_radius[k], length);
+      }
       out.axis_L = (b - a) / length;
       out.X_LS.linear() = Eigen::Quaterniond::FromTwoVectors(Vector3d::UnitZ(), (b - a) / length).toRotationMatrix();
       out.X_LS.translation() = 0.5 * (a + b);
@@ -80,6 +91,7 @@ FclVolume makeFclVolume(const CollisionVolume& v) {
       // throw_if_invalid = false: a near-degenerate hull only disables FCL's edge walking.
       out.shape = std::make_shared<fcl::Convexd>(vertices, core.num_faces, faces, false);
       out.core_shape = out.shape;
+      out.shrunk = {out.shape, out.shape};
       out.post_radius = v.radius;
       for (std::size_t f = 0, i = 0; f < static_cast<std::size_t>(core.num_faces); ++f) {
         const int n = core.faces[i];
@@ -97,6 +109,7 @@ FclVolume makeFclVolume(const CollisionVolume& v) {
   }
   out.shape->computeLocalAABB();
   out.core_shape->computeLocalAABB();
+  for (auto& g : out.shrunk) g->computeLocalAABB();
   return out;
 }
 
@@ -167,63 +180,58 @@ class FclDistanceBackend final : public DistanceBackend {
     //    (A Convex against a Sphere(0) / Capsule(0) core would be exact in theory, but FCL 0.7's
     //    libccd GJK distance then stops early: _ccdDist ends when a new support point is as far
     //    from the origin as the current estimate, which happens on box faces; seen 4.5 mm low.)
-    double post_a = a.post_radius, post_b = b.post_radius;
-    bool ok = fclDistance(a.shape.get(), X_WSa, b.shape.get(), X_WSb, false, &d, &p1, &p2) && d > 0.0 &&
-              (p2 - p1).norm() > kMinDirectionLength;
+    //    Between 1 and 2, for sphere / capsule volumes: the same shapes with the radius shrunk to
+    //    r/4 and r/32 (post-query radius r - rho). FCL's libccd GJK on a zero-radius core against
+    //    a Convex often fails or stops early (README.md); a small positive radius does not.
+    // Each level: the backend's solver; for pairs with a Convex core, where it fails ("Inside")
+    // or leaves the certified gap (below) open, also the other FCL solver; the larger lower
+    // bound wins. The first level with separated shapes gives the answer.
     const bool convex_involved = a.kind >= CoreKind::kPolygon || b.kind >= CoreKind::kPolygon;
-    // fcl-indep quirk: FCL's own GJK reports "Inside" (distance 0 / -1) for some close but
-    // separated Convex pairs (projectTetrahedraOrigin on a flat simplex). Before declaring the
-    // shapes overlapping, ask FCL's libccd GJK, which has no such status for separated hulls.
-    if (!ok && convex_involved && solver_ == fcl::GST_INDEP)
-      ok = fclDistance(fcl::GST_LIBCCD, a.shape.get(), X_WSa, b.shape.get(), X_WSb, false, &d, &p1, &p2) &&
-           d > 0.0 && (p2 - p1).norm() > kMinDirectionLength;
+    const fcl::GJKSolverType other = solver_ == fcl::GST_LIBCCD ? fcl::GST_INDEP : fcl::GST_LIBCCD;
     const bool same_shapes = a.core_shape == a.shape && b.core_shape == b.shape;
-    if (!ok && !same_shapes) {
-      post_a = a.radius;
-      post_b = b.radius;
-      ok = fclDistance(a.core_shape.get(), X_WSa, b.core_shape.get(), X_WSb, false, &d, &p1, &p2) && d > 0.0 &&
-           (p2 - p1).norm() > kMinDirectionLength;
-    }
-    // Touching cores (d' = 0, e.g. crossing segments): FCL's nearest point locates the contact.
-    const bool touching = !ok && std::isfinite(d) && d >= 0.0 && p1.allFinite() && p2.allFinite();
-    const Vector3d touch_pos = 0.5 * (p1 + p2);
-    if (ok) {
-      PairDistance r;
-      r.e_W = (p2 - p1).normalized();
-      // GJK approaches the distance from above: d - post_a - post_b (the length of a point of
-      // the Minkowski difference) is an upper bound U. The exact separation along its direction
-      // s(e) is a certified lower bound L; we report L = min(U, s(e)), so GJK's early stop never
-      // shows as an over-estimate (STYLE.md "Errors"). U - L bounds the under-estimate.
-      const double upper = d - post_a - post_b;
-      r.distance = std::min(upper, separationAlong(a, X_WLa, b, X_WLb, r.e_W));
-      r.p_W_a = p1 + post_a * r.e_W;
-      r.p_W_b = p2 - post_b * r.e_W;
-      r.status = DistanceStatus::kSeparated;
-      // Both FCL GJKs can stop with a poor direction on polyhedral cores (libccd's _ccdDist: a
-      // new support point as far from the origin as the estimate; GST_INDEP: a support point
-      // within sqrt(tolerance) of a previous one), leaving U - L up to ~1e-6 (libccd) / 1e-2
-      // (indep). Where the certified gap is open, run the other FCL solver on the same shapes
-      // and keep the larger lower bound (still a certified lower bound; see README.md).
-      if (convex_involved && upper - r.distance > kGapTolerance) {
-        const fcl::GJKSolverType other = solver_ == fcl::GST_LIBCCD ? fcl::GST_INDEP : fcl::GST_LIBCCD;
-        const fcl::CollisionGeometryd* sa = post_a == a.post_radius ? a.shape.get() : a.core_shape.get();
-        const fcl::CollisionGeometryd* sb = post_b == b.post_radius ? b.shape.get() : b.core_shape.get();
-        double d2 = -1.0;
-        Vector3d q1, q2;
-        if (fclDistance(other, sa, X_WSa, sb, X_WSb, false, &d2, &q1, &q2) && d2 > 0.0 &&
-            (q2 - q1).norm() > kMinDirectionLength) {
-          const Vector3d e2 = (q2 - q1).normalized();
-          const double l2 = std::min(d2 - post_a - post_b, separationAlong(a, X_WLa, b, X_WLb, e2));
-          if (l2 > r.distance) {
-            r.distance = l2;
-            r.e_W = e2;
-            r.p_W_a = q1 + post_a * e2;
-            r.p_W_b = q2 - post_b * e2;
+    auto levelShape = [](const FclVolume& v, int level, double* post) -> const fcl::CollisionGeometryd* {
+      if (level == 0 || v.core_shape == v.shape) { *post = v.post_radius; return v.shape.get(); }
+      if (level == 3) { *post = v.radius; return v.core_shape.get(); }
+      *post = v.radius - v.shrunk_radius[level - 1];
+      return v.shrunk[level - 1].get();
+    };
+    PairDistance best;
+    bool ok = false, touching = false;
+    Vector3d touch_pos = Vector3d::Zero();
+    const int levels = same_shapes ? 1 : 4;
+    for (int level = 0; level < levels && !ok; ++level) {
+      double post_a = 0, post_b = 0;
+      const fcl::CollisionGeometryd* sa = levelShape(a, level, &post_a);
+      const fcl::CollisionGeometryd* sb = levelShape(b, level, &post_b);
+      for (const fcl::GJKSolverType solver : {solver_, other}) {
+        if (solver == other && !convex_involved) break;
+        if (fclDistance(solver, sa, X_WSa, sb, X_WSb, false, &d, &p1, &p2) && d > 0.0 &&
+            (p2 - p1).norm() > kMinDirectionLength) {
+          // GJK approaches the distance from above: d - post_a - post_b (the length of a point
+          // of the Minkowski difference) is an upper bound U. The exact separation along its
+          // direction s(e) is a certified lower bound L; we report L = min(U, s(e)), so GJK's
+          // early stop never shows as an over-estimate (STYLE.md "Errors"). U - L bounds the
+          // under-estimate: where it exceeds kGapTolerance, the other solver is tried too.
+          const Vector3d e = (p2 - p1).normalized();
+          const double upper = d - post_a - post_b;
+          const double lower = std::min(upper, separationAlong(a, X_WLa, b, X_WLb, e));
+          if (!ok || lower > best.distance) {
+            best.distance = lower;
+            best.e_W = e;
+            best.p_W_a = p1 + post_a * e;
+            best.p_W_b = p2 - post_b * e;
+            best.status = DistanceStatus::kSeparated;
           }
+          ok = true;
+          if (upper - lower <= kGapTolerance) break;
+        } else if (level == levels - 1 && solver == solver_) {
+          // Touching cores (d' = 0, e.g. crossing segments): FCL's nearest point locates the contact.
+          touching = std::isfinite(d) && d >= 0.0 && p1.allFinite() && p2.allFinite();
+          touch_pos = 0.5 * (p1 + p2);
         }
       }
-      return r;
     }
+    if (ok) return best;
     // 3. The cores intersect (d' = 0): a direction from FCL's penetration query on the cores,
     //    then the exact separation along it from the support functions (a safe-side bound, see
     //    core_geometry.hpp). GST_LIBCCD: signed distance (EPA; b moves along p1 - p2).
