@@ -196,10 +196,12 @@ class FclDistanceBackend final : public DistanceBackend {
       return v.shrunk[level - 1].get();
     };
     PairDistance best;
-    bool ok = false, touching = false;
+    bool ok = false, touching = false, closed = false;
     Vector3d touch_pos = Vector3d::Zero();
     const int levels = same_shapes ? 1 : 4;
-    for (int level = 0; level < levels && !ok; ++level) {
+    // A level whose certified gap stays open (near-touching shapes: GJK's direction is then
+    // ill-conditioned) does not end the search: the next, shrunk level is better conditioned.
+    for (int level = 0; level < levels && !closed; ++level) {
       double post_a = 0, post_b = 0;
       const fcl::CollisionGeometryd* sa = levelShape(a, level, &post_a);
       const fcl::CollisionGeometryd* sb = levelShape(b, level, &post_b);
@@ -223,7 +225,7 @@ class FclDistanceBackend final : public DistanceBackend {
             best.status = DistanceStatus::kSeparated;
           }
           ok = true;
-          if (upper - lower <= kGapTolerance) break;
+          if (upper - lower <= kGapTolerance) { closed = true; break; }
         } else if (level == levels - 1 && solver == solver_) {
           // Touching cores (d' = 0, e.g. crossing segments): FCL's nearest point locates the contact.
           touching = std::isfinite(d) && d >= 0.0 && p1.allFinite() && p2.allFinite();
