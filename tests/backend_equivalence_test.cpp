@@ -42,14 +42,16 @@ using Eigen::Vector3d;
 // kOverestimate for every backend: the FCL backends report min(GJK's upper bound, the exact
 // separation along GJK's direction), a certified lower bound (backends/README.md).
 //
-//  backend    | separated (under-est.)                | penetrating (under-est.)
-//  fcl-libccd | 1e-6: FCL's libccd GJK early stop on   | 5e-2: FCL's libccd EPA direction
-//             |  polyhedra; residual after the other   |  (signed distance); separation along
-//             |  solver's retry (README "Accuracy")     |  it (two_arms: 2.1e-2)
-//  fcl-indep  | 1e-6: FCL's own GJK "Inside" / early   | 5e-2: fcl::collide's EPA normal
-//             |  stop, retried with libccd's GJK        |  (two_arms: 2.3e-2)
-//  ccd-mpr    | as fcl-libccd (it runs fcl-libccd)     | 1e-6: libccd MPR on the point hulls
-//  ccd-gjk    | as fcl-libccd                          | 1e-6: libccd GJK + EPA
+//  backend    | separated (under-est.)                 | penetrating (under-est.)
+//  fcl-libccd | 1e-6: long run <= 1.43e-9 (Justin); GJK | 5e-2: FCL's libccd EPA direction
+//             |  early stop closed by the certified-gap |  (two_arms short run 2.2e-2). Long run
+//             |  retry with the other FCL solver        |  FAILS, see backends/README "Accuracy"
+//  fcl-indep  | 1e-6: as fcl-libccd ("Inside" retried  | 1e-1: fcl::collide's EPA normal
+//             |  with libccd's GJK)                    |  (short run 4.3e-2); long run FAILS
+//  ccd-mpr    | 1e-6: as fcl-libccd (runs fcl-libccd)  | 1e-6: libccd MPR; long run FAILS
+//  ccd-gjk    | 1e-6: as fcl-libccd                    | 1e-6: libccd GJK + EPA; long run FAILS
+// The long-run failures (OPEN): FCL's GJK misses shallow intersections of cores, the backend
+// then reports a certified lower bound with status kSeparated and skips the penetration step.
 constexpr double kOverestimate = 1e-9;
 struct Tolerance {
   double separated_m;    // reference - candidate when the reference reports separated cores
