@@ -33,8 +33,8 @@ ReferencePipeline::ReferencePipeline(const Model& model, const PipelineOptions& 
   X_WL_.assign(model_.kinematics.links.size(), Eigen::Isometry3d::Identity());
   all_pairs_.assign(model_.checked_pairs.size(), PairDistance{});
   M_ = Eigen::MatrixXd::Zero(n, n);
-  llt_ = Eigen::LLT<Eigen::MatrixXd>(n);
-  llt_.compute(Eigen::MatrixXd::Identity(n, n));  // sizes the factor's storage
+  // Sizes the factor's storage. (Not LLT(n): its copy would read the uninitialised info flag.)
+  llt_.compute(Eigen::MatrixXd::Identity(n, n));
   g_ = Eigen::VectorXd::Zero(n);
   g_last_ = Eigen::VectorXd::Zero(n);
   J_x_a_ = Eigen::Matrix3Xd::Zero(3, n);
