@@ -22,6 +22,8 @@ using Eigen::Vector3d;
 /// libccd's iteration bound and tolerances (mpr_tolerance, epa_tolerance) [m].
 constexpr unsigned long kMaxIterations = 200;
 constexpr double kCcdTolerance = 1e-9;
+/// As fcl-libccd's: cores not certified apart when d + r_a + r_b <= this [m] (backends/README.md).
+constexpr double kCoresApartTolerance = 1e-9;
 
 /// A core (hull of world points) in libccd's callback form.
 struct CcdHull {
@@ -76,8 +78,11 @@ class CcdDistanceBackend final : public DistanceBackend {
     separation_->computeDistances(X_WL, out);
     const std::size_t n = std::min(out.size(), pairs_.size());
     for (std::size_t k = 0; k < n; ++k) {
-      if (out[k].status != DistanceStatus::kPenetrating) continue;  // FCL's answer stands
       const VolumeIndex a = pairs_[k].a, b = pairs_[k].b;
+      // Cores certified apart by FCL's bound: its answer stands.
+      if (out[k].status != DistanceStatus::kPenetrating &&
+          out[k].distance + radius_[a] + radius_[b] > kCoresApartTolerance)
+        continue;
       if (static_cast<std::size_t>(std::max(link_[a], link_[b])) >= X_WL.size()) continue;
       penetration(a, X_WL[link_[a]], b, X_WL[link_[b]], &out[k]);
     }

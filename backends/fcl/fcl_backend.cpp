@@ -30,6 +30,9 @@ constexpr double kMinDirectionLength = 1e-12;
 /// Certified gap (GJK upper bound - exact separation along GJK's direction) above which the
 /// other FCL solver is asked too [m]. The reference stops within 1e-12 + 1e-10 d'.
 constexpr double kGapTolerance = 1e-10;
+/// Cores certified apart only when the certified lower bound L satisfies L + r_a + r_b above
+/// this [m]; otherwise the penetration step (3) runs too, and the larger safe bound wins.
+constexpr double kCoresApartTolerance = 1e-9;
 
 /// One volume as FCL sees it.
 struct FclVolume {
@@ -233,7 +236,10 @@ class FclDistanceBackend final : public DistanceBackend {
         }
       }
     }
-    if (ok) return best;
+    // Certified apart: the status follows the bound. Where L + r_a + r_b <= kCoresApartTolerance
+    // the cores may intersect although GJK reported them apart (FCL's GJK misses shallow
+    // intersections of zero-radius / shrunk cores with a Convex): go on to step 3, keeping L.
+    if (ok && best.distance + a.radius + b.radius > kCoresApartTolerance) return best;
     // 3. The cores intersect (d' = 0): a direction from FCL's penetration query on the cores,
     //    then the exact separation along it from the support functions (a safe-side bound, see
     //    core_geometry.hpp). GST_LIBCCD: signed distance (EPA; b moves along p1 - p2).
@@ -242,6 +248,11 @@ class FclDistanceBackend final : public DistanceBackend {
     std::size_t count = 0;
     Vector3d pos = touching ? touch_pos : Vector3d::Zero();
     bool have_pos = touching;
+    if (ok) {  // GJK's direction (its exact separation s(e) >= L) is a candidate too
+      candidates[count++] = best.e_W;
+      pos = 0.5 * (best.p_W_a + best.p_W_b);
+      have_pos = true;
+    }
     // EPA only where the Minkowski difference of the cores is a solid polytope (a polyhedron is
     // involved): point and segment cores have no interior, so their EPA is degenerate.
     const bool solid = a.kind == CoreKind::kPolyhedron || b.kind == CoreKind::kPolyhedron;
@@ -278,7 +289,12 @@ class FclDistanceBackend final : public DistanceBackend {
       candidates[count++] = u_a.cross(u_b).normalized();
     if (a.kind == CoreKind::kPolygon) candidates[count++] = u_a;
     if (b.kind == CoreKind::kPolygon) candidates[count++] = u_b;
-    return fromDirections(a, X_WLa, b, X_WLb, candidates, count, have_pos ? &pos : nullptr);
+    PairDistance r = fromDirections(a, X_WLa, b, X_WLb, candidates, count, have_pos ? &pos : nullptr);
+    if (ok && !(r.distance >= best.distance)) {  // never below the certified bound of steps 1-2
+      best.status = best.distance + a.radius + b.radius > 0.0 ? DistanceStatus::kSeparated : DistanceStatus::kPenetrating;
+      return best;
+    }
+    return r;
   }
 
   /// separationAlong of core_geometry.hpp for the two volumes at their poses.
