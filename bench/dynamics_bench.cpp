@@ -1,6 +1,6 @@
 // Dynamics/<backend>: setConfiguration + massMatrix (18) + gravityTorques (32) on the standard
 // workload's configurations (bench_common), for every registered dynamics backend, in one run.
-// Dynamics/<backend>/jacobians: setConfiguration + one point Jacobian (19) per link.
+// Jacobians/<backend>: setConfiguration + one point Jacobian (19) per link.
 #include <memory>
 #include <string>
 #include <vector>
@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
   for (const auto& b : sca::dynamicsBackends())
     benchmark::RegisterBenchmark(("Dynamics/" + b.name).c_str(), massAndGravity, b.name)->Unit(benchmark::kMicrosecond);
   for (const auto& b : sca::dynamicsBackends())
-    benchmark::RegisterBenchmark(("Dynamics/" + b.name + "/jacobians").c_str(), jacobians, b.name)->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("Jacobians/" + b.name).c_str(), jacobians, b.name)->Unit(benchmark::kMicrosecond);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

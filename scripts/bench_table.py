@@ -61,7 +61,8 @@ def main():
         cv_text = "%.1f%%" % (100.0 * cv["real_time"]) if cv is not None else "–"
         out.append("| %s | %.2f | %.2f | %s | %s | %s |" % (name, t, t_cpu, ns_pair, cv_text, ratio))
     out.append("")
-    out.append("Ratio > 1 means slower than the reference in the same run. CPU time is the process's own time per")
+    out.append("Ratio: CPU time over that of Family/reference (the part of the name before the first '/') in the")
+    out.append("same run; > 1 means slower. CPU time is the process's own time per")
     out.append("iteration (robust on this shared machine); wall time includes waiting for a core. CV: coefficient of")
     out.append("variation of wall time over the repetitions.")
     out.append("")
