@@ -4,8 +4,10 @@
 /// commanded torques and the emergency logic, behind one interface so that a controller can pick
 /// the implementation ("reference", "optimized") and the backends by name.
 ///
-/// Contract of step(): never throws, never allocates after construction, never writes a
-/// non-finite number. A non-finite or mis-sized input, or a numerical failure, engages the
+/// Contract of step(): never throws, never writes a non-finite number, and allocates nothing
+/// after construction when its backends are allocation-free (DistanceBackend::allocationFree(),
+/// DynamicsBackend::allocationFree(): true for "reference" and "optimized", false for the
+/// FCL, libccd and Simbody ones). A non-finite or mis-sized input, or a numerical failure, engages the
 /// brakes with a reason (CycleMode::kBrakesEngaged); brakes stay latched until reset().
 
 #include <cstdint>
