@@ -6,7 +6,8 @@
 ///
 /// Contract of step(): never throws, never writes a non-finite number, and allocates nothing
 /// after construction when its backends are allocation-free (DistanceBackend::allocationFree(),
-/// DynamicsBackend::allocationFree(): true for "reference" and "optimized", false for the
+/// DynamicsBackend::allocationFree(): true for the "reference" backends and the "optimized"
+/// distance backend, false for the
 /// FCL, libccd and Simbody ones). A non-finite or mis-sized input, or a numerical failure, engages the
 /// brakes with a reason (CycleMode::kBrakesEngaged); brakes stay latched until reset().
 
