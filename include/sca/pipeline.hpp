@@ -5,11 +5,10 @@
 /// the implementation ("reference", "optimized") and the backends by name.
 ///
 /// Contract of step(): never throws, never writes a non-finite number, and allocates nothing
-/// after construction when its backends are allocation-free (DistanceBackend::allocationFree(),
-/// DynamicsBackend::allocationFree(): true for the "reference" backends and the "optimized"
-/// distance backend, false for the
-/// FCL, libccd and Simbody ones). A non-finite or mis-sized input, or a numerical failure, engages the
-/// brakes with a reason (CycleMode::kBrakesEngaged); brakes stay latched until reset().
+/// after construction when its backends are allocation-free (allocationFree(): true for the
+/// "reference" backends and the "optimized" distance backend, false for the FCL, libccd and
+/// Simbody ones). A non-finite or mis-sized input, or a numerical failure, engages the brakes
+/// with a reason (CycleMode::kBrakesEngaged); brakes stay latched until reset().
 
 #include <cstdint>
 #include <memory>
