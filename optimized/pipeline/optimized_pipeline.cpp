@@ -17,20 +17,16 @@ namespace {
 constexpr double kImmovableInverseMass = 1e-12;
 }  // namespace
 
-OptimizedPipeline::OptimizedPipeline(const Model& model, const PipelineOptions& options) : model_(model) {
+OptimizedPipeline::OptimizedPipeline(const Model& model, const PipelineOptions& options) : model_(model), frame_(model) {
   // Empty backend names mean this implementation's defaults (pipeline.hpp, resolveOptions).
   PipelineOptions resolved = options;
   resolved.implementation = "optimized";
   resolved = resolveOptions(resolved);
   distance_ = makeDistanceBackend(resolved.distance_backend, model_);
   dynamics_ = makeDynamicsBackend(resolved.dynamics_backend, model_);
-  torque_dofs_ = model_.torqueDofs();
-  position_dofs_ = model_.positionDofs();
-  n_p_ = std::min<std::size_t>(static_cast<std::size_t>(std::max(model_.params.n_p, 0)),
-                               model_.checked_pairs.size());
+  n_p_ = frame_.pairCapacity();
   const Kinematics& kin = model_.kinematics;
   const Eigen::Index n = model_.dof();
-  const auto n_pc = static_cast<Eigen::Index>(position_dofs_.size());
 
   // Tree structure in dof terms: the nearest movable joint at or above each link, the parent dof
   // lambda(i), and each link's support path (bottom-up). Parents precede children (model.hpp).
@@ -51,50 +47,15 @@ OptimizedPipeline::OptimizedPipeline(const Model& model, const PipelineOptions& 
   X_WL_.assign(kin.links.size(), Eigen::Isometry3d::Identity());
   all_pairs_.assign(model_.checked_pairs.size(), PairDistance{});
   M_ = L_ = Eigen::MatrixXd::Zero(n, n);
-  g_ = g_last_ = Eigen::VectorXd::Zero(n);
+  g_ = Eigen::VectorXd::Zero(n);
   J_x_a_ = J_x_b_ = Eigen::Matrix3Xd::Zero(3, n);
   J_a_ = J_b_ = x_a_ = x_b_ = tau_coll_ = Eigen::VectorXd::Zero(n);
   stamp_.assign(static_cast<std::size_t>(n), 0);
-  e_pc_ = e_dot_pc_ = q_r_hold_ = q_d_last_ = Eigen::VectorXd::Zero(n_pc);
 }
 
-CycleOutput OptimizedPipeline::makeOutput() const {
-  CycleOutput out;
-  out.tau_coll = Eigen::VectorXd::Zero(model_.dof());
-  out.tau_cmd = Eigen::VectorXd::Zero(model_.dof());
-  out.q_d = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(position_dofs_.size()));
-  out.pairs.assign(n_p_, PairReport{});
-  out.contacts.assign(n_p_, ContactPair{});
-  return out;
-}
+CycleOutput OptimizedPipeline::makeOutput() const { return frame_.makeOutput(); }
 
-void OptimizedPipeline::reset() {
-  brakes_latched_ = false;
-  have_hold_ = false;
-  e_pc_.setZero();
-  e_dot_pc_.setZero();
-}
-
-bool OptimizedPipeline::outputSized(const CycleOutput& out) const {
-  const auto n = static_cast<Eigen::Index>(model_.dof());
-  return out.tau_coll.size() == n && out.tau_cmd.size() == n &&
-         out.q_d.size() == static_cast<Eigen::Index>(position_dofs_.size()) && out.pairs.size() >= n_p_ &&
-         out.contacts.size() >= n_p_;
-}
-
-CycleMode OptimizedPipeline::engageBrakes(StopReason reason, CycleOutput& out) {
-  // Same outputs as the reference: tau_cmd = last finite g on torque joints (32), q_d held.
-  brakes_latched_ = true;
-  out.mode = CycleMode::kBrakesEngaged;
-  out.reason = reason;
-  if (!outputSized(out)) return out.mode;
-  out.tau_cmd.setZero();
-  for (const std::int32_t i : torque_dofs_) out.tau_cmd[i] = g_last_[i];
-  out.q_d = q_d_last_;
-  if (!out.tau_coll.allFinite()) out.tau_coll.setZero();
-  e_dot_pc_.setZero();
-  return out.mode;
-}
+void OptimizedPipeline::reset() { frame_.reset(); }
 
 bool OptimizedPipeline::factorize() {
   // Featherstone RBDA Table 6.3 (LTL): for k = n-1 ... 0, L_kk = sqrt(H_kk), L_ki = H_ki / L_kk
@@ -138,18 +99,8 @@ double OptimizedPipeline::inverseMass(LinkIndex link, const Eigen::VectorXd& J, 
 
 CycleMode OptimizedPipeline::step(const CycleInput& in, CycleOutput& out) {
   const AvoidanceParameters& p = model_.params;
-  const auto n = static_cast<Eigen::Index>(model_.dof());
-  const auto n_pc = static_cast<Eigen::Index>(position_dofs_.size());
-  out.n_pairs = 0;
-
-  // ---- validate inputs as the reference does: sizes, then finiteness.
-  if (!outputSized(out) || in.q.size() != n || in.qd.size() != n || (in.q_r.size() != 0 && in.q_r.size() != n_pc)) {
-    if (outputSized(out)) out.tau_coll.setZero();
-    return engageBrakes(StopReason::kSizeMismatch, out);
-  }
-  out.tau_coll.setZero();
-  if (!in.q.allFinite() || !in.qd.allFinite() || !in.q_r.allFinite())
-    return engageBrakes(StopReason::kNonFiniteInput, out);
+  // ---- validate inputs (sizes, then finiteness): CycleFrame, shared by every pipeline.
+  if (!frame_.beginCycle(in, out)) return out.mode;
 
   // ---- steps 1-5.
   computeLinkPoses(model_, in.q, X_WL_);
@@ -162,9 +113,9 @@ CycleMode OptimizedPipeline::step(const CycleInput& in, CycleOutput& out) {
   dynamics_->setConfiguration(in.q);
   dynamics_->massMatrix(M_);
   dynamics_->gravityTorques(g_);
-  if (g_.allFinite()) g_last_ = g_;
-  if (!M_.allFinite() || !g_.allFinite()) return engageBrakes(StopReason::kNumericalFailure, out);
-  if (!factorize()) return engageBrakes(StopReason::kNumericalFailure, out);
+  frame_.rememberGravity(g_);
+  if (!M_.allFinite() || !g_.allFinite()) return frame_.engageBrakes(StopReason::kNumericalFailure, out);
+  if (!factorize()) return frame_.engageBrakes(StopReason::kNumericalFailure, out);
 
   // ---- steps 6, 8, 9, 12 per pair, over the support paths.
   StopReason stop = StopReason::kNone;
@@ -239,39 +190,8 @@ CycleMode OptimizedPipeline::step(const CycleInput& in, CycleOutput& out) {
     for (const std::int32_t* q = pathBegin(c.link_a); q != pathEnd(c.link_a); ++q) J_a_[*q] = x_a_[*q] = 0.0;
     for (const std::int32_t* q = pathBegin(c.link_b); q != pathEnd(c.link_b); ++q) J_b_[*q] = x_b_[*q] = 0.0;
   }
-  if (!tau_coll_.allFinite()) return engageBrakes(StopReason::kNumericalFailure, out);
-  out.tau_coll = tau_coll_;
-  if (stop != StopReason::kNone) return engageBrakes(stop, out);
-  if (brakes_latched_) return engageBrakes(StopReason::kLatched, out);
-
-  // ---- steps 10, 11: admittance (31) by backward Euler, as the reference; tau_cmd (32).
-  if (!have_hold_) {
-    for (Eigen::Index k = 0; k < n_pc; ++k) q_r_hold_[k] = in.q[position_dofs_[k]];
-    have_hold_ = true;
-  }
-  const double dt = p.cycle_period;
-  const double K_pc = p.admittance.stiffness;
-  for (Eigen::Index k = 0; k < n_pc; ++k) {
-    const std::int32_t i = position_dofs_[k];
-    const double m = M_(i, i);
-    const double D_pc = 2.0 * p.admittance.damping_ratio * std::sqrt(K_pc * m);
-    const double tau_pc = tau_coll_[i];
-    e_dot_pc_[k] = (m * e_dot_pc_[k] + dt * (tau_pc - K_pc * e_pc_[k])) / (m + dt * D_pc + dt * dt * K_pc);
-    e_pc_[k] += dt * e_dot_pc_[k];
-    const double q_r = in.q_r.size() == n_pc ? in.q_r[k] : q_r_hold_[k];
-    out.q_d[k] = q_r + e_pc_[k];
-  }
-  if (!out.q_d.allFinite()) {
-    e_pc_.setZero();
-    e_dot_pc_.setZero();
-    return engageBrakes(StopReason::kNumericalFailure, out);
-  }
-  q_d_last_ = out.q_d;
-  out.tau_cmd.setZero();
-  for (const std::int32_t i : torque_dofs_) out.tau_cmd[i] = tau_coll_[i] + g_[i];  // (32)
-  out.mode = any_max_force ? CycleMode::kMaxForce : CycleMode::kNormal;
-  out.reason = StopReason::kNone;
-  return out.mode;
+  // ---- steps 10, 11 and the brake latch: admittance (31), tau_cmd (32) (CycleFrame).
+  return frame_.finishCycle(in, M_, tau_coll_, g_, stop, any_max_force, out);
 }
 
 namespace {

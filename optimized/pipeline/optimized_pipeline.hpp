@@ -24,6 +24,7 @@
 #include "sca/distance.hpp"
 #include "sca/dynamics.hpp"
 #include "sca/model.hpp"
+#include "sca/cycle_frame.hpp"
 #include "sca/pipeline.hpp"
 
 namespace sca::optimized {
@@ -39,8 +40,6 @@ class OptimizedPipeline final : public Pipeline {
   void reset() override;
 
  private:
-  CycleMode engageBrakes(StopReason reason, CycleOutput& out);
-  bool outputSized(const CycleOutput& out) const;
   /// M = L^T L in place on the lower triangle of L_ (ancestor entries only). False if M is not
   /// positive definite.
   bool factorize();
@@ -54,7 +53,6 @@ class OptimizedPipeline final : public Pipeline {
   Model model_;
   std::unique_ptr<DistanceBackend> distance_;
   std::unique_ptr<DynamicsBackend> dynamics_;
-  std::vector<std::int32_t> torque_dofs_, position_dofs_;
   std::size_t n_p_ = 0;
 
   std::vector<std::int32_t> lambda_;       ///< parent dof on the support path, -1 at the root
@@ -65,7 +63,7 @@ class OptimizedPipeline final : public Pipeline {
   std::vector<Eigen::Isometry3d> X_WL_;
   std::vector<PairDistance> all_pairs_;
   Eigen::MatrixXd M_, L_;
-  Eigen::VectorXd g_, g_last_;
+  Eigen::VectorXd g_;
   Eigen::Matrix3Xd J_x_a_, J_x_b_;
   Eigen::VectorXd J_a_, J_b_;  ///< e^T J_x on the support paths, zero elsewhere between pairs
   Eigen::VectorXd x_a_, x_b_;  ///< L^-T J^T, same
@@ -73,9 +71,7 @@ class OptimizedPipeline final : public Pipeline {
   std::vector<std::uint32_t> stamp_;  ///< per dof: pair counter, for the union of two paths
   std::uint32_t stamp_now_ = 0;
 
-  Eigen::VectorXd e_pc_, e_dot_pc_, q_r_hold_, q_d_last_;
-  bool have_hold_ = false;
-  bool brakes_latched_ = false;
+  CycleFrame frame_;  ///< validation, brakes, admittance (31), tau_cmd (32): shared by every pipeline
 };
 
 }  // namespace sca::optimized

@@ -17,86 +17,34 @@ constexpr double kImmovableInverseMass = 1e-12;
 }  // namespace
 
 ReferencePipeline::ReferencePipeline(const Model& model, const PipelineOptions& options)
-    : model_(model) {
+    : model_(model), frame_(model) {
   // Empty backend names mean this implementation's defaults (pipeline.hpp, resolveOptions).
   PipelineOptions resolved = options;
   resolved.implementation = "reference";
   resolved = resolveOptions(resolved);
   distance_ = makeDistanceBackend(resolved.distance_backend, model_);
   dynamics_ = makeDynamicsBackend(resolved.dynamics_backend, model_);
-  torque_dofs_ = model_.torqueDofs();
-  position_dofs_ = model_.positionDofs();
-  n_p_ = std::min<std::size_t>(static_cast<std::size_t>(std::max(model_.params.n_p, 0)),
-                               model_.checked_pairs.size());
+  n_p_ = frame_.pairCapacity();
   const Eigen::Index n = model_.dof();
-  const auto n_pc = static_cast<Eigen::Index>(position_dofs_.size());
   X_WL_.assign(model_.kinematics.links.size(), Eigen::Isometry3d::Identity());
   all_pairs_.assign(model_.checked_pairs.size(), PairDistance{});
   M_ = Eigen::MatrixXd::Zero(n, n);
   // Sizes the factor's storage. (Not LLT(n): its copy would read the uninitialised info flag.)
   llt_.compute(Eigen::MatrixXd::Identity(n, n));
   g_ = Eigen::VectorXd::Zero(n);
-  g_last_ = Eigen::VectorXd::Zero(n);
   J_x_a_ = Eigen::Matrix3Xd::Zero(3, n);
   J_x_b_ = Eigen::Matrix3Xd::Zero(3, n);
   J_a_ = J_b_ = Linv_J_a_ = Linv_J_b_ = tau_coll_ = Eigen::VectorXd::Zero(n);
-  e_pc_ = e_dot_pc_ = q_r_hold_ = q_d_last_ = Eigen::VectorXd::Zero(n_pc);
 }
 
-CycleOutput ReferencePipeline::makeOutput() const {
-  CycleOutput out;
-  out.tau_coll = Eigen::VectorXd::Zero(model_.dof());
-  out.tau_cmd = Eigen::VectorXd::Zero(model_.dof());
-  out.q_d = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(position_dofs_.size()));
-  out.pairs.assign(n_p_, PairReport{});
-  out.contacts.assign(n_p_, ContactPair{});
-  return out;
-}
+CycleOutput ReferencePipeline::makeOutput() const { return frame_.makeOutput(); }
 
-void ReferencePipeline::reset() {
-  brakes_latched_ = false;
-  have_hold_ = false;
-  e_pc_.setZero();
-  e_dot_pc_.setZero();
-}
-
-bool ReferencePipeline::outputSized(const CycleOutput& out) const {
-  const auto n = static_cast<Eigen::Index>(model_.dof());
-  return out.tau_coll.size() == n && out.tau_cmd.size() == n &&
-         out.q_d.size() == static_cast<Eigen::Index>(position_dofs_.size()) &&
-         out.pairs.size() >= n_p_ && out.contacts.size() >= n_p_;
-}
-
-CycleMode ReferencePipeline::engageBrakes(StopReason reason, CycleOutput& out) {
-  brakes_latched_ = true;
-  out.mode = CycleMode::kBrakesEngaged;
-  out.reason = reason;
-  if (!outputSized(out)) return out.mode;  // nothing else can be written without allocating
-  // With brakes engaged the commanded torques are gravity compensation only (32); position-
-  // controlled joints hold their last commanded q_d. g_last_ is the last finite g (0 before).
-  out.tau_cmd.setZero();
-  for (const std::int32_t i : torque_dofs_) out.tau_cmd[i] = g_last_[i];
-  out.q_d = q_d_last_;
-  if (!out.tau_coll.allFinite()) out.tau_coll.setZero();
-  e_dot_pc_.setZero();
-  return out.mode;
-}
+void ReferencePipeline::reset() { frame_.reset(); }
 
 CycleMode ReferencePipeline::step(const CycleInput& in, CycleOutput& out) {
   const AvoidanceParameters& p = model_.params;
-  const auto n = static_cast<Eigen::Index>(model_.dof());
-  const auto n_pc = static_cast<Eigen::Index>(position_dofs_.size());
-  out.n_pairs = 0;
-
-  // ---- validate inputs: sizes, then finiteness. Never throw, never a NaN out.
-  if (!outputSized(out) || in.q.size() != n || in.qd.size() != n ||
-      (in.q_r.size() != 0 && in.q_r.size() != n_pc)) {
-    if (outputSized(out)) out.tau_coll.setZero();
-    return engageBrakes(StopReason::kSizeMismatch, out);
-  }
-  out.tau_coll.setZero();
-  if (!in.q.allFinite() || !in.qd.allFinite() || !in.q_r.allFinite())
-    return engageBrakes(StopReason::kNonFiniteInput, out);
+  // ---- validate inputs (sizes, then finiteness): CycleFrame, shared by every pipeline.
+  if (!frame_.beginCycle(in, out)) return out.mode;
 
   // ---- steps 1-5: link poses (2), distances (3)-(5), the n_p closest pairs (6)-(9).
   computeLinkPoses(model_, in.q, X_WL_);
@@ -109,10 +57,10 @@ CycleMode ReferencePipeline::step(const CycleInput& in, CycleOutput& out) {
   dynamics_->setConfiguration(in.q);
   dynamics_->massMatrix(M_);
   dynamics_->gravityTorques(g_);
-  if (g_.allFinite()) g_last_ = g_;
-  if (!M_.allFinite() || !g_.allFinite()) return engageBrakes(StopReason::kNumericalFailure, out);
+  frame_.rememberGravity(g_);
+  if (!M_.allFinite() || !g_.allFinite()) return frame_.engageBrakes(StopReason::kNumericalFailure, out);
   llt_.compute(M_);
-  if (llt_.info() != Eigen::Success) return engageBrakes(StopReason::kNumericalFailure, out);
+  if (llt_.info() != Eigen::Success) return frame_.engageBrakes(StopReason::kNumericalFailure, out);
 
   // ---- steps 6, 8, 9, 12 per pair.
   StopReason stop = StopReason::kNone;
@@ -190,43 +138,8 @@ CycleMode ReferencePipeline::step(const CycleInput& in, CycleOutput& out) {
     const double s = r.force - r.damping * (d_dot_b - d_dot_a);
     if (s != 0.0) tau_coll_.noalias() += s * (J_b_ - J_a_);
   }
-  if (!tau_coll_.allFinite()) return engageBrakes(StopReason::kNumericalFailure, out);
-  out.tau_coll = tau_coll_;
-  if (stop != StopReason::kNone) return engageBrakes(stop, out);
-  if (brakes_latched_) return engageBrakes(StopReason::kLatched, out);
-
-  // ---- steps 10, 11: split (30); admittance (31) for the position-controlled joints;
-  // tau_cmd (32) = tau_tc + g for the torque-controlled ones.
-  if (!have_hold_) {
-    for (Eigen::Index k = 0; k < n_pc; ++k) q_r_hold_[k] = in.q[position_dofs_[k]];
-    have_hold_ = true;
-  }
-  const double dt = p.cycle_period;
-  const double K_pc = p.admittance.stiffness;
-  for (Eigen::Index k = 0; k < n_pc; ++k) {
-    const std::int32_t i = position_dofs_[k];
-    const double m = M_(i, i);                                     // M_pc: diagonal of M
-    const double D_pc = 2.0 * p.admittance.damping_ratio * std::sqrt(K_pc * m);
-    // Backward (implicit) Euler on m e'' + D e' + K e = tau_pc, e = q_d - q_r: unconditionally
-    // stable for any K/m at the cycle period (small neck inertias, stiff gains), slightly
-    // over-damped, which is the safe side for a safety admittance.
-    const double tau_pc = tau_coll_[i];
-    e_dot_pc_[k] = (m * e_dot_pc_[k] + dt * (tau_pc - K_pc * e_pc_[k])) / (m + dt * D_pc + dt * dt * K_pc);
-    e_pc_[k] += dt * e_dot_pc_[k];
-    const double q_r = in.q_r.size() == n_pc ? in.q_r[k] : q_r_hold_[k];
-    out.q_d[k] = q_r + e_pc_[k];
-  }
-  if (!out.q_d.allFinite()) {
-    e_pc_.setZero();
-    e_dot_pc_.setZero();
-    return engageBrakes(StopReason::kNumericalFailure, out);
-  }
-  q_d_last_ = out.q_d;
-  out.tau_cmd.setZero();
-  for (const std::int32_t i : torque_dofs_) out.tau_cmd[i] = tau_coll_[i] + g_[i];  // (32)
-  out.mode = any_max_force ? CycleMode::kMaxForce : CycleMode::kNormal;
-  out.reason = StopReason::kNone;
-  return out.mode;
+  // ---- steps 10, 11 and the brake latch: admittance (31), tau_cmd (32) (CycleFrame).
+  return frame_.finishCycle(in, M_, tau_coll_, g_, stop, any_max_force, out);
 }
 
 namespace {

@@ -23,6 +23,7 @@
 #include "sca/distance.hpp"
 #include "sca/dynamics.hpp"
 #include "sca/model.hpp"
+#include "sca/cycle_frame.hpp"
 #include "sca/pipeline.hpp"
 
 namespace sca::reference {
@@ -44,14 +45,10 @@ class ReferencePipeline final : public Pipeline {
   const Eigen::VectorXd& gravityTorques() const { return g_; }
 
  private:
-  /// Writes the brake outputs (tau_cmd = g on torque joints, q_d held) and latches.
-  CycleMode engageBrakes(StopReason reason, CycleOutput& out);
-  bool outputSized(const CycleOutput& out) const;
 
   Model model_;
   std::unique_ptr<DistanceBackend> distance_;
   std::unique_ptr<DynamicsBackend> dynamics_;
-  std::vector<std::int32_t> torque_dofs_, position_dofs_;
   std::size_t n_p_ = 0;  ///< min(params.n_p, checked pairs)
 
   // Workspace, sized once.
@@ -60,16 +57,12 @@ class ReferencePipeline final : public Pipeline {
   Eigen::MatrixXd M_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
   Eigen::VectorXd g_;
-  Eigen::VectorXd g_last_;       ///< last finite g, used when the brakes engage on bad input
   Eigen::Matrix3Xd J_x_a_, J_x_b_;  ///< point Jacobians of x_i and x_j (19)
   Eigen::VectorXd J_a_, J_b_;    ///< J_i^T, J_j^T (23), as columns
   Eigen::VectorXd Linv_J_a_, Linv_J_b_;  ///< L^-1 J_i^T, L^-1 J_j^T with M = L L^T (25)
   Eigen::VectorXd tau_coll_;
 
-  // Admittance state (31) in error coordinates e = q_d - q_r, one entry per position dof.
-  Eigen::VectorXd e_pc_, e_dot_pc_, q_r_hold_, q_d_last_;
-  bool have_hold_ = false;
-  bool brakes_latched_ = false;
+  CycleFrame frame_;  ///< validation, brakes, admittance (31), tau_cmd (32): shared by every pipeline
 };
 
 }  // namespace sca::reference
