@@ -56,6 +56,7 @@ function(sca_add_part name)
 endfunction()
 
 add_subdirectory(src)
+add_subdirectory(io)
 add_subdirectory(reference)
 add_subdirectory(optimized)
 add_subdirectory(backends)

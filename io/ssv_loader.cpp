@@ -6,7 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "sca/errors.hpp"
-#include "src/loaders.hpp"
+#include "io/loaders.hpp"
 
 namespace sca::detail {
 namespace {

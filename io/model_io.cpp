@@ -4,7 +4,7 @@
 #include <algorithm>
 
 #include "sca/errors.hpp"
-#include "src/loaders.hpp"
+#include "io/loaders.hpp"
 
 namespace sca {
 namespace {

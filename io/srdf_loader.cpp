@@ -6,7 +6,7 @@
 #include <tinyxml2.h>
 
 #include "sca/errors.hpp"
-#include "src/loaders.hpp"
+#include "io/loaders.hpp"
 
 namespace sca::detail {
 

@@ -10,7 +10,7 @@
 #include <cmath>
 
 #include "sca/errors.hpp"
-#include "src/loaders.hpp"
+#include "io/loaders.hpp"
 
 namespace sca::detail {
 namespace {
