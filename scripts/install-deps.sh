@@ -14,6 +14,10 @@ packages=(
   libsimbody-dev           # dynamics backend
   libgtest-dev             # tests
   libbenchmark-dev         # benchmarks
+  libassimp-dev            # mesh collision geometry (STL, DAE, OBJ)
+  libqhull-dev             # convex hulls of meshes
+  libmujoco-dev            # test oracle for the MJCF reader (tests only)
+  python3-matplotlib python3-numpy   # plots of benchmark and simulation results
   python3                  # bench table script
 )
 
