@@ -110,7 +110,9 @@ class ReferenceOnModels : public ::testing::TestWithParam<std::string> {
   void SetUp() override {
     for (const test::NamedModel& m : test::handBuiltModels())
       if (m.name == GetParam()) return;
-    if (!std::filesystem::exists(test::modelsDir() / GetParam())) GTEST_SKIP() << "models/" << GetParam() << " not in this tree yet";
+    // The robot models are committed: a missing or unloadable one is a failure, never a skip.
+    ASSERT_TRUE(std::filesystem::exists(test::modelsDir() / GetParam())) << "models/" << GetParam() << " missing";
+    ASSERT_NO_THROW(named()) << "models/" << GetParam() << " does not load";
   }
   const test::NamedModel& named() const {
     static std::map<std::string, test::NamedModel> cache;

@@ -88,8 +88,10 @@ class SimbodyOnRobotModels : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(SimbodyOnRobotModels, AgreesWithReference) {
   const auto dir = test::modelsDir() / GetParam();
-  if (!std::filesystem::exists(dir)) GTEST_SKIP() << dir << " not in this tree yet";
-  const Model model = loadModel(dir);
+  // The models are committed: a missing or unloadable one is a failure, never a skip.
+  ASSERT_TRUE(std::filesystem::exists(dir)) << "model directory missing: " << dir;
+  Model model;
+  ASSERT_NO_THROW(model = loadModel(dir)) << "model " << dir << " does not load";
   report(GetParam(), compareBackends(model, 23, 50, GetParam()));
 }
 

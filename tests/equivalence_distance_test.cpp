@@ -100,14 +100,10 @@ class DistanceEquivalence : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(DistanceEquivalence, MatchesReferenceOnSeededConfigurations) {
   const std::filesystem::path dir = findModel(GetParam());
-  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "model directory missing: " << dir;
+  // The models are committed: a missing or unloadable one is a failure, never a skip.
+  ASSERT_TRUE(std::filesystem::exists(dir)) << "model directory missing: " << dir;
   Model model;
-  try {
-    model = loadModel(dir);
-  } catch (const std::exception& e) {
-    // The model's own tests own this failure; this suite is about distance equivalence.
-    GTEST_SKIP() << "model does not load: " << e.what();
-  }
+  ASSERT_NO_THROW(model = loadModel(dir)) << "model " << dir << " does not load";
   auto reference = makeDistanceBackend("reference", model);
   auto optimized = makeDistanceBackend("optimized", model);
 

@@ -3,6 +3,7 @@
 // reference on random and degenerate poses (coincident, collinear, coplanar, crossing), mirrored.
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -146,6 +147,12 @@ TEST(OptimizedDistance, TransformKernelsMatchEigenBitwise) {
     EXPECT_EQ(sx[i], p_W.x());
     EXPECT_EQ(sy[i], p_W.y());
     EXPECT_EQ(sz[i], p_W.z());
+  }
+  // Without AVX2 the dispatched kernel is the scalar one: comparing it with itself proves nothing.
+  if (std::string(optimized::transformKernelName()) != "avx2")
+    GTEST_SKIP() << "CPU without AVX2: the dispatched transform kernel is '" << optimized::transformKernelName()
+                 << "', the scalar one; scalar == Eigen checked above, AVX2 == scalar not testable here";
+  for (std::size_t i = 0; i < n; ++i) {
     EXPECT_EQ(sx[i], vx[i]) << optimized::transformKernelName();
     EXPECT_EQ(sy[i], vy[i]);
     EXPECT_EQ(sz[i], vz[i]);
@@ -155,10 +162,14 @@ TEST(OptimizedDistance, TransformKernelsMatchEigenBitwise) {
 // The AVX2 GJK kernel differs from the scalar one only in the support search: bitwise results,
 // including ties (boxes in axis-aligned poses, repeated points) and hulls of 3..16 points.
 TEST(OptimizedDistance, GjkKernelsAgreeBitwise) {
+  // Without AVX2 gjkCores dispatches to the scalar kernel: comparing it with itself proves nothing.
+  if (std::string(optimized::gjkKernelName()) != "avx2")
+    GTEST_SKIP() << "CPU without AVX2: the dispatched GJK kernel is '" << optimized::gjkKernelName()
+                 << "', the scalar one; AVX2 == scalar not testable here";
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-0.2, 0.2);
   std::uniform_int_distribution<int> grid(-2, 2);
-  int compared = 0;
+  int intersecting = 0, separated = 0;
   for (int trial = 0; trial < 4000; ++trial) {
     const int n_a = 1 + trial % 16, n_b = 1 + (trial / 16) % 12;
     std::vector<double> a(3 * 16 + 12), b(3 * 16 + 12);  // x | y | z blocks, padded to 4
@@ -187,9 +198,13 @@ TEST(OptimizedDistance, GjkKernelsAgreeBitwise) {
     EXPECT_EQ(s.p_b.z, v.p_b.z) << what;
     EXPECT_EQ(s.intersecting, v.intersecting) << what;
     EXPECT_EQ(s.converged, v.converged) << what;
-    ++compared;
+    intersecting += s.intersecting;
+    separated += !s.intersecting;
   }
-  EXPECT_EQ(compared, 4000);
+  // Every trial compares; the comparison must also cover both outcomes, not one branch only
+  // (seed 7, measured: 966 intersecting, 3034 separated; asserted >= 20% each).
+  EXPECT_GE(intersecting, 800) << "intersecting cores compared";
+  EXPECT_GE(separated, 800) << "separated cores compared";
 }
 
 TEST(OptimizedDistance, SwappingVolumesMirrorsTheResult) {
