@@ -99,6 +99,9 @@ TEST(Characterization, BackendsAgainstAnalyticTruth) {
                       s.samples, s.max_dd, s.max_witness, s.over_count, s.max_over);
         md << buf;
         EXPECT_EQ(s.non_finite, 0) << name << " " << key;
+        // The safe side: no distance above the truth by more than 1e-9 m (the table's threshold).
+        EXPECT_EQ(s.over_count, 0) << name << " " << key << ": " << s.over_count
+                                   << " over-estimates > 1e-9 m, largest " << s.max_over << " m";
       }
       js << "\n    }";
     }

@@ -139,8 +139,11 @@ TEST(PipelineJustin, StepDoesNotAllocateWithReferenceBackends) {
 
 // The coupled reflected mass (deviation from (17), keeps J_i M^-1 J_j^T) against the paper's
 // diagonal one on arms_crossed: per-pair relative-mode damping coefficient. Only the pairs whose
-// points share a moving chain can differ; the numbers are printed for the report, the test
-// checks the forces are identical and the damping stays finite and non-negative.
+// points share a moving chain can differ. The test checks the forces are identical, the damping
+// stays finite and non-negative, and asserts the figures README.md quotes (measured at the
+// commit that added these assertions: per-pair +830.74 % / -100 % on same-arm pairs, <= 0.22 %
+// on left-right pairs, joint-space damping matrix 1.27 %): the coupled term must change the
+// damping, by what the README says.
 TEST(PipelineJustin, CoupledReflectedMassOnArmsCrossed) {
   Model diagonal = justin(), coupled = justin();
   coupled.params.coupled_reflected_mass = true;
@@ -150,8 +153,12 @@ TEST(PipelineJustin, CoupledReflectedMassOnArmsCrossed) {
   p_diag.step(input(diagonal, q), o_diag);
   p_coup.step(input(coupled, q), o_coup);
   ASSERT_EQ(o_diag.n_pairs, o_coup.n_pairs);
-  double max_rel = 0.0, sum_diag = 0.0, sum_coup = 0.0;
+  double max_rel = 0.0, min_rel = 0.0, max_left_right = 0.0, sum_diag = 0.0, sum_coup = 0.0;
   int differing = 0;
+  auto side = [&](VolumeIndex v) {
+    const std::string& name = diagonal.volumes[v].name;
+    return name.rfind("left_", 0) == 0 ? 'l' : name.rfind("right_", 0) == 0 ? 'r' : '-';
+  };
   std::printf("arms_crossed: pair, c_diag [N s/m], c_coupled [N s/m], rel. diff\n");
   for (std::size_t k = 0; k < o_diag.n_pairs; ++k) {
     const PairReport &a = o_diag.pairs[k], &b = o_coup.pairs[k];
@@ -165,12 +172,20 @@ TEST(PipelineJustin, CoupledReflectedMassOnArmsCrossed) {
     const double rel = a.damping > 0 ? (b.damping - a.damping) / a.damping : 0.0;
     if (std::abs(rel) > 1e-9) ++differing;
     max_rel = std::max(max_rel, std::abs(rel));
+    min_rel = std::min(min_rel, rel);
+    const char s_a = side(a.volume_a), s_b = side(a.volume_b);
+    if (s_a != '-' && s_b != '-' && s_a != s_b) max_left_right = std::max(max_left_right, std::abs(rel));
     std::printf("  %-18s %-18s %9.3f %9.3f %+8.2f%%\n", diagonal.volumes[a.volume_a].name.c_str(),
                 diagonal.volumes[a.volume_b].name.c_str(), a.damping, b.damping, 100 * rel);
   }
   std::printf("arms_crossed: %d of %zu pairs differ; max |rel. diff| %.2f%%; sum of c: diagonal %.2f, coupled "
               "%.2f N s/m\n", differing, o_diag.n_pairs, 100 * max_rel, sum_diag, sum_coup);
   RecordProperty("max_rel_damping_difference", std::to_string(max_rel));
+  // README: "up to +831 % / -100 % on pairs of the same arm and < 0.3 % on left-right pairs".
+  EXPECT_NEAR(max_rel, 8.31, 0.01) << "largest per-pair damping change (README: +831 %)";
+  EXPECT_NEAR(min_rel, -1.0, 1e-12) << "a same-chain pair whose relative mode cannot move (README: -100 %)";
+  EXPECT_LT(max_left_right, 0.003) << "left-right pairs (README: < 0.3 %)";
+  EXPECT_GT(max_left_right, 0.0) << "left-right pairs share the torso chain: the coupled term is not zero";
 
   // What the joints feel: the joint-space damping matrix D_q = sum_k c_k (J_j - J_i)^T (J_j - J_i),
   // from tau_coll(q, eps e_i) - tau_coll(q, 0) (linear in q_dot while the actions stay the field:
@@ -205,6 +220,8 @@ TEST(PipelineJustin, CoupledReflectedMassOnArmsCrossed) {
               "max per-joint diagonal change %.2f%%, ||D_diag||_F = %.2f N m s/rad\n",
               100 * rel_frob, 100 * max_joint, D_diag.norm());
   RecordProperty("joint_space_damping_rel_frobenius", std::to_string(rel_frob));
+  // README: "the joint-space damping matrix by 1.3 %" (measured 1.27 %).
+  EXPECT_NEAR(rel_frob, 0.013, 0.0005) << "joint-space damping change, coupled vs (17)";
 }
 
 }  // namespace
