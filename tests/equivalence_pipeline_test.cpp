@@ -2,8 +2,10 @@
 // standard workload (sca::standardWorkload) with seeded random q_dot, single cycles and a
 // trajectory (admittance state carried over), the coupled variant of (17), and the bad-input
 // cases. Same mode, reason, pair set and per-pair actions; numbers within the tolerances below.
-// Worst errors are printed at the end (quoted in optimized/README.md). SCA_LONG_TESTS=1: 20,000
-// configurations instead of 1,000.
+// Where the n_p sets differ at a tie, the torques are compared on the common pairs, and how often
+// that happens is bounded (kMaxTieShare). The workload must produce every mode in the expected
+// mix (Case::min_mode_share). Worst errors are printed at the end (quoted in optimized/README.md).
+// SCA_LONG_TESTS=1: 20,000 configurations instead of 1,000.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -17,6 +19,7 @@
 
 #include <gtest/gtest.h>
 
+#include "sca/dynamics.hpp"
 #include "sca/model_io.hpp"
 #include "sca/pipeline.hpp"
 #include "sca/workload.hpp"
@@ -58,9 +61,28 @@ const auto* const kReporter = ::testing::AddGlobalTestEnvironment(new WorstRepor
 
 double rel(double ref, double opt) { return std::abs(ref - opt) / std::max(1.0, std::abs(ref)); }
 
-/// Compares two outputs; returns the number of failed checks (reported with `what`).
-int compare(const CycleOutput& r, const CycleOutput& o, const std::string& tag, const std::string& what) {
-  int failures = 0;
+/// The torque one pair adds to (29), rebuilt from its report and contact geometry with the
+/// reference dynamics: (J_j - J_i)^T (F - c (d_dot_j - d_dot_i)), J = e^T J_x (19), (23), (28).
+Eigen::VectorXd pairTorque(DynamicsBackend& dynamics, const ContactPair& c, const PairReport& p, Eigen::Index dof) {
+  Eigen::Matrix3Xd J_x_a(3, dof), J_x_b(3, dof);
+  dynamics.pointJacobian(c.link_a, c.p_La_a, J_x_a);
+  dynamics.pointJacobian(c.link_b, c.p_Lb_b, J_x_b);
+  const double s = p.force - p.damping * (p.d_dot_b - p.d_dot_a);
+  return s * (J_x_b.transpose() * c.world.e_W - J_x_a.transpose() * c.world.e_W);
+}
+
+/// What one comparison found.
+struct Comparison {
+  int failures = 0;          ///< failed checks (each also reported with ADD_FAILURE / EXPECT)
+  bool set_differs = false;  ///< the n_p sets differ at a tie (the torques compared on the common pairs)
+};
+
+/// Compares two outputs of the same input (q: its configuration; dynamics: the reference dynamics
+/// backend of the model, for the common-pair torques).
+Comparison compare(const CycleOutput& r, const CycleOutput& o, const Eigen::VectorXd& q, DynamicsBackend& dynamics,
+                   const std::string& tag, const std::string& what) {
+  Comparison result;
+  int& failures = result.failures;
   auto check = [&](const std::string& quantity, double ref, double opt) {
     const double e = rel(ref, opt);
     double& w = worst()[tag + " " + quantity];
@@ -72,38 +94,38 @@ int compare(const CycleOutput& r, const CycleOutput& o, const std::string& tag, 
     }
   };
   EXPECT_EQ(r.n_pairs, o.n_pairs) << what;
-  failures += (r.mode != o.mode) + (r.reason != o.reason) + (r.n_pairs != o.n_pairs);
-  // Mode and reason must agree unless the approach-sign case below explains it.
-  struct ModeCheck {
-    const CycleOutput& r;
-    const CycleOutput& o;
-    const std::string& what;
-    bool excused = false;
-    ~ModeCheck() {
-      if (excused) return;
-      EXPECT_EQ(r.mode, o.mode) << what;
-      EXPECT_EQ(r.reason, o.reason) << what;
+  failures += (r.n_pairs != o.n_pairs);
+  // Mode and reason must agree exactly: "approaching" (33), (37) has a deadband
+  // (kApproachSpeedDeadband), so a contact speed that is zero up to rounding (|d_dot| ~ 1e-18 m/s,
+  // a point on a joint axis) cannot flip an action. The one excuse: the n_p sets differ at a tie
+  // and a pair in only one of them brakes or applies F_max (mode_excused, set below).
+  bool mode_excused = false;
+  const auto finish = [&]() {
+    if (!mode_excused) {
+      EXPECT_EQ(r.mode, o.mode) << what << ": " << toString(r.mode) << "/" << toString(o.mode);
+      EXPECT_EQ(r.reason, o.reason) << what << ": " << toString(r.reason) << "/" << toString(o.reason);
+      failures += (r.mode != o.mode) + (r.reason != o.reason);
     }
-  } mode_check{r, o, what};
-  if (r.n_pairs != o.n_pairs) return failures;
-  // "Approaching" (33), (37) has a deadband (kApproachSpeedDeadband): a contact speed that is zero
-  // up to rounding (|d_dot| ~ 1e-18 m/s, a point on a joint axis) cannot flip the action, so
-  // modes, reasons and actions must agree exactly.
+    return result;
+  };
+  if (r.n_pairs != o.n_pairs) return finish();
   // Pairs are matched by their volumes: two distance backends may order pairs of equal distance
   // (mirror-symmetric arms) differently, and at the n_p boundary may even pick the other one of
   // two tied pairs. An unmatched pair must tie (within 1e-12 m) with an unmatched pair of the
-  // other output; the torques are then not comparable and that configuration is counted apart.
-  std::array<bool, 256> used{};
-  bool set_differs = false;
+  // other output; the torques are then compared on the common pairs (each output minus the
+  // torques of its own unmatched pairs), and the configuration is counted (bounded by the tests).
+  std::vector<std::size_t> match(r.n_pairs, o.n_pairs);  // r rank -> o rank (o.n_pairs: none)
+  std::vector<bool> used(o.n_pairs, false);
   for (std::size_t k = 0; k < r.n_pairs; ++k) {
     const PairReport& a = r.pairs[k];
     std::size_t j = 0;
     while (j < o.n_pairs && !(o.pairs[j].volume_a == a.volume_a && o.pairs[j].volume_b == a.volume_b)) ++j;
     const std::string pk = what + " rank " + std::to_string(k);
     if (j == o.n_pairs) {
-      set_differs = true;
+      result.set_differs = true;
       continue;
     }
+    match[k] = j;
     used[j] = true;
     const PairReport& b = o.pairs[j];
     if (j != k) ++worst()[tag + " (count) reordered tied pairs"];
@@ -123,34 +145,58 @@ int compare(const CycleOutput& r, const CycleOutput& o, const std::string& tag, 
     check("d_ke", a.d_ke, b.d_ke);
     check("d_os", a.d_os, b.d_os);
   }
-  if (set_differs) {
-    ++worst()[tag + " (count) n_p boundary ties"];
-    for (std::size_t k = 0; k < r.n_pairs; ++k) {
-      std::size_t j = 0;
-      while (j < o.n_pairs && !(o.pairs[j].volume_a == r.pairs[k].volume_a && o.pairs[j].volume_b == r.pairs[k].volume_b)) ++j;
-      if (j < o.n_pairs) continue;
-      bool tied = false;
-      for (std::size_t m = 0; m < o.n_pairs; ++m)
-        tied |= !used[m] && std::abs(o.pairs[m].distance - r.pairs[k].distance) <= 1e-12;
-      EXPECT_TRUE(tied) << what << ": pair (" << r.pairs[k].volume_a << ", " << r.pairs[k].volume_b
-                        << ") missing from the optimized output without a tie";
-      failures += !tied;
+  if (!result.set_differs) {
+    for (Eigen::Index i = 0; i < r.tau_coll.size(); ++i) {
+      check("tau_coll", r.tau_coll[i], o.tau_coll[i]);
+      check("tau_cmd", r.tau_cmd[i], o.tau_cmd[i]);
     }
-    return failures;
+    for (Eigen::Index i = 0; i < r.q_d.size(); ++i) check("q_d", r.q_d[i], o.q_d[i]);
+    return finish();
   }
-  for (Eigen::Index i = 0; i < r.tau_coll.size(); ++i) {
-    check("tau_coll", r.tau_coll[i], o.tau_coll[i]);
-    check("tau_cmd", r.tau_cmd[i], o.tau_cmd[i]);
+  ++worst()[tag + " (count) n_p boundary ties"];
+  const auto actsBeyondTheField = [](const PairReport& p) {
+    return p.action != PairAction::kField && p.action != PairAction::kOutside;
+  };
+  dynamics.setConfiguration(q);
+  // The rebuilt per-pair torques must add up to the reference's tau_coll (29), else the
+  // common-pair comparison below proves nothing.
+  Eigen::VectorXd tau_sum = Eigen::VectorXd::Zero(q.size());
+  for (std::size_t k = 0; k < r.n_pairs; ++k) tau_sum += pairTorque(dynamics, r.contacts[k], r.pairs[k], q.size());
+  for (Eigen::Index i = 0; i < r.tau_coll.size(); ++i) check("tau_coll (sum of pair torques)", r.tau_coll[i], tau_sum[i]);
+  Eigen::VectorXd tau_common_r = r.tau_coll, tau_common_o = o.tau_coll;
+  for (std::size_t k = 0; k < r.n_pairs; ++k) {
+    if (match[k] < o.n_pairs) continue;
+    bool tied = false;
+    for (std::size_t m = 0; m < o.n_pairs; ++m)
+      tied |= !used[m] && std::abs(o.pairs[m].distance - r.pairs[k].distance) <= 1e-12;
+    EXPECT_TRUE(tied) << what << ": pair (" << r.pairs[k].volume_a << ", " << r.pairs[k].volume_b
+                      << ") missing from the optimized output without a tie";
+    failures += !tied;
+    mode_excused |= tied && actsBeyondTheField(r.pairs[k]);
+    tau_common_r -= pairTorque(dynamics, r.contacts[k], r.pairs[k], q.size());
   }
-  for (Eigen::Index i = 0; i < r.q_d.size(); ++i) check("q_d", r.q_d[i], o.q_d[i]);
-  return failures;
+  for (std::size_t m = 0; m < o.n_pairs; ++m) {
+    if (used[m]) continue;
+    mode_excused |= actsBeyondTheField(o.pairs[m]);
+    tau_common_o -= pairTorque(dynamics, o.contacts[m], o.pairs[m], q.size());
+  }
+  // tau_cmd and q_d follow from the whole tau_coll ((31), (32)): not comparable here.
+  for (Eigen::Index i = 0; i < r.tau_coll.size(); ++i) check("tau_coll (common pairs)", tau_common_r[i], tau_common_o[i]);
+  return finish();
 }
+
+/// At most this share of configurations may have n_p sets that differ at a tie (measured: none
+/// in 1,000 per case, 400 along the trajectory, seeds below).
+constexpr double kMaxTieShare = 0.01;
 
 struct Case {
   std::string tag;
   std::string distance_backend;
   bool coupled = false;
   double speed_sigma = 0.3;  ///< [rad/s]
+  /// Least share of the configurations in each mode (normal, max force, brakes), about half the
+  /// measured share (1,000 configurations; sigma 0.3: 510 / 132 / 358, sigma 1.5: 8 / 596 / 396).
+  std::array<double, 3> min_mode_share{0.25, 0.06, 0.17};
 };
 
 class PipelineEquivalence : public ::testing::TestWithParam<Case> {};
@@ -171,21 +217,31 @@ TEST_P(PipelineEquivalence, SameOutputsOnTheStandardWorkload) {
   const std::vector<Eigen::VectorXd> qs = standardWorkload(model, {count, 0.5, 2011});
   std::mt19937 rng(250);
   std::normal_distribution<double> speed(0.0, c.speed_sigma);
+  const auto dynamics = makeDynamicsBackend("reference", model);
   std::map<CycleMode, int> modes;
-  int failures = 0;
-  for (std::size_t k = 0; k < qs.size() && failures < 20; ++k) {
-    CycleInput in;
-    in.q = qs[k];
-    in.qd = Eigen::VectorXd::NullaryExpr(model.dof(), [&] { return speed(rng); });
+  int failures = 0, ties = 0;
+  std::size_t compared = 0;
+  for (std::size_t k = 0; k < qs.size() && failures < 20; ++k, ++compared) {
+    const CycleInput in{qs[k], Eigen::VectorXd::NullaryExpr(model.dof(), [&] { return speed(rng); }), {}};
     reference->reset();
     optimized->reset();
     reference->step(in, out_r);
     optimized->step(in, out_o);
     ++modes[out_r.mode];
-    failures += compare(out_r, out_o, c.tag, c.tag + " config " + std::to_string(k));
+    const Comparison cmp = compare(out_r, out_o, qs[k], *dynamics, c.tag, c.tag + " config " + std::to_string(k));
+    failures += cmp.failures;
+    ties += cmp.set_differs;
   }
-  std::printf("%s: %zu configurations, modes normal %d max_force %d brakes %d\n", c.tag.c_str(), qs.size(),
-              modes[CycleMode::kNormal], modes[CycleMode::kMaxForce], modes[CycleMode::kBrakesEngaged]);
+  std::printf("%s: %zu configurations, modes normal %d max_force %d brakes %d; n_p sets differing at a tie %d\n",
+              c.tag.c_str(), compared, modes[CycleMode::kNormal], modes[CycleMode::kMaxForce],
+              modes[CycleMode::kBrakesEngaged], ties);
+  ASSERT_EQ(compared, qs.size()) << "stopped after 20 failures";
+  EXPECT_LE(ties, kMaxTieShare * static_cast<double>(compared)) << "n_p sets differing at a tie";
+  // The workload must exercise every mode, in the expected mix (else the equivalence is shown on
+  // one branch only).
+  const CycleMode kModes[] = {CycleMode::kNormal, CycleMode::kMaxForce, CycleMode::kBrakesEngaged};
+  for (std::size_t m = 0; m < 3; ++m)
+    EXPECT_GE(modes[kModes[m]], c.min_mode_share[m] * static_cast<double>(compared)) << toString(kModes[m]);
 }
 
 // A trajectory without reset: the admittance state (31) and the brake latch carry over.
@@ -202,26 +258,37 @@ TEST_P(PipelineEquivalence, SameOutputsAlongATrajectory) {
   const std::vector<Eigen::VectorXd> qs = standardWorkload(model, {400, 1.0, 7});  // along the motion
   std::mt19937 rng(3);
   std::normal_distribution<double> speed(0.0, 0.05);
-  int failures = 0;
-  for (std::size_t k = 0; k < qs.size() && failures < 20; ++k) {
-    CycleInput in;
-    in.q = qs[k];
-    in.qd = Eigen::VectorXd::NullaryExpr(model.dof(), [&] { return speed(rng); });
+  const auto dynamics = makeDynamicsBackend("reference", model);
+  std::map<CycleMode, int> modes;
+  int failures = 0, ties = 0;
+  std::size_t compared = 0;
+  for (std::size_t k = 0; k < qs.size() && failures < 20; ++k, ++compared) {
+    CycleInput in{qs[k], Eigen::VectorXd::NullaryExpr(model.dof(), [&] { return speed(rng); }), {}};
     if (k % 3 == 0) in.q_r = Eigen::VectorXd::Constant(model.dofPosition(), 0.01 * static_cast<double>(k % 7));
     reference->step(in, out_r);
     optimized->step(in, out_o);
-    failures += compare(out_r, out_o, c.tag + " trajectory", c.tag + " trajectory step " + std::to_string(k));
+    ++modes[out_r.mode];
+    const Comparison cmp = compare(out_r, out_o, qs[k], *dynamics, c.tag + " trajectory",
+                                   c.tag + " trajectory step " + std::to_string(k));
+    failures += cmp.failures;
+    ties += cmp.set_differs;
     if (out_r.mode == CycleMode::kBrakesEngaged && k % 50 == 0) {
       reference->reset();
       optimized->reset();
     }
   }
+  std::printf("%s trajectory: %zu steps, modes normal %d max_force %d brakes %d; n_p sets differing at a tie %d\n",
+              c.tag.c_str(), compared, modes[CycleMode::kNormal], modes[CycleMode::kMaxForce],
+              modes[CycleMode::kBrakesEngaged], ties);
+  ASSERT_EQ(compared, qs.size()) << "stopped after 20 failures";
+  EXPECT_LE(ties, kMaxTieShare * static_cast<double>(compared)) << "n_p sets differing at a tie";
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Justin, PipelineEquivalence,
     ::testing::Values(Case{"optimized-distance", "optimized"}, Case{"reference-distance", "reference"},
-                      Case{"coupled", "optimized", true}, Case{"fast", "optimized", false, 1.5}),
+                      Case{"coupled", "optimized", true},
+                      Case{"fast", "optimized", false, 1.5, {0.002, 0.3, 0.2}}),
     [](const ::testing::TestParamInfo<Case>& info) {
       std::string s = info.param.tag;
       std::replace(s.begin(), s.end(), '-', '_');
@@ -236,6 +303,7 @@ TEST(PipelineEquivalenceBadInput, SameModeAndReason) {
   opt_options.distance_backend = "optimized";
   const auto reference = makePipeline(model);
   const auto optimized = makePipeline(model, opt_options);
+  const auto dynamics = makeDynamicsBackend("reference", model);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
   CycleInput good;
@@ -260,20 +328,20 @@ TEST(PipelineEquivalenceBadInput, SameModeAndReason) {
     optimized->reset();
     reference->step(good, out_r);
     optimized->step(good, out_o);
-    compare(out_r, out_o, "bad-input", name + " (good step before)");
+    compare(out_r, out_o, good.q, *dynamics, "bad-input", name + " (good step before)");
     const CycleMode m_r = reference->step(in, out_r);
     const CycleMode m_o = optimized->step(in, out_o);
     EXPECT_EQ(m_r, CycleMode::kBrakesEngaged) << name;
     EXPECT_EQ(m_o, m_r) << name;
     EXPECT_EQ(out_o.reason, out_r.reason) << name << ": " << toString(out_r.reason) << "/" << toString(out_o.reason);
     EXPECT_TRUE(out_o.tau_cmd.allFinite() && out_o.tau_coll.allFinite() && out_o.q_d.allFinite()) << name;
-    compare(out_r, out_o, "bad-input", name);
+    compare(out_r, out_o, good.q, *dynamics, "bad-input", name);
     // Latched: the next good step still brakes, with reason kLatched, until reset().
     reference->step(good, out_r);
     optimized->step(good, out_o);
     EXPECT_EQ(out_o.mode, CycleMode::kBrakesEngaged) << name;
     EXPECT_EQ(out_o.reason, StopReason::kLatched) << name;
-    compare(out_r, out_o, "bad-input", name + " (latched)");
+    compare(out_r, out_o, good.q, *dynamics, "bad-input", name + " (latched)");
   }
   // Output buffers of the wrong size: both report a size mismatch and write nothing else.
   CycleOutput small_r, small_o;
