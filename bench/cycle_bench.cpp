@@ -6,7 +6,10 @@
 //                                   and the reference dynamics;
 //   Cycle/reference/distance=NAME   the reference pipeline with every other distance backend;
 //   Cycle/reference/dynamics=NAME   the reference pipeline with every other dynamics backend.
-// Target on the robot: <= 250 us.
+// Budget on the robot: the paper's control cycle, 1 ms, for Justin's 302 pairs (paper, III:
+// "calculated once per control cycle (1 ms) applying 302 pairs of links", the distance part
+// taking 0.3 to 0.4 ms on a Core2Duo T7400). Counters: ns/cycle only; ns/pair is reported for the
+// distance half alone (distance_bench), since a whole cycle is not a per-pair cost.
 //
 // Velocities: a fixed, seeded q_dot per configuration (normal, sigma 0.3 rad/s), so that the
 // damping and energy terms are exercised. reset() before each step keeps a braked configuration
@@ -50,7 +53,7 @@ void cycle(benchmark::State& state, const sca::PipelineOptions& options) {
     benchmark::DoNotOptimize(mode);
     benchmark::ClobberMemory();
   }
-  sca::bench::setPairCounters(state, static_cast<double>(model.checked_pairs.size()));
+  sca::bench::setCycleCounters(state);
   state.counters["n_p"] = static_cast<double>(out.pairs.size());
 }
 

@@ -1,6 +1,8 @@
 // The FCL / libccd distance backends on hand-built cases: registration, what creation rejects,
 // A/B mirroring, allocation honesty, and the convex hull used for fcl::Convex.
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -48,9 +50,12 @@ TEST_P(FclCcdBackend, CreationRejectsVolumesItCannotRepresent) {
   EXPECT_THROW(makeDistanceBackend(GetParam(), negative), std::invalid_argument);
 }
 
+bool isPlainFcl(const std::string& name) { return name == "fcl-libccd" || name == "fcl-indep"; }
+
 // Every (A, B) case in both orders: distance equal, e_W flipped, points swapped.
 TEST_P(FclCcdBackend, SwappingAAndBMirrorsTheResult) {
   std::mt19937 rng(3);
+  double worst_d = 0.0, worst_e = 0.0, worst_p = 0.0;
   for (const auto& c : test::generateShapeCases(17, 5)) {
     const auto ab = test::makeCaseModel(c.a, c.b, rng);
     const auto ba = test::makeCaseModel(c.b, c.a, rng);
@@ -58,18 +63,35 @@ TEST_P(FclCcdBackend, SwappingAAndBMirrorsTheResult) {
     makeDistanceBackend(GetParam(), ab.model)->computeDistances(ab.X_WL, std::span<PairDistance>(&r_ab, 1));
     makeDistanceBackend(GetParam(), ba.model)->computeDistances(ba.X_WL, std::span<PairDistance>(&r_ba, 1));
     const std::string what = GetParam() + " " + c.shape_pair + "/" + c.name;
-    // Tolerance: the characterization table's distance tolerance (GJK from either side).
-    EXPECT_NEAR(r_ab.distance, r_ba.distance, 1e-7) << what;
     EXPECT_NEAR(r_ab.e_W.norm(), 1.0, 1e-12) << what;
+    worst_d = std::max(worst_d, std::abs(r_ab.distance - r_ba.distance));
     if (c.truth.unique) {
-      EXPECT_LT((r_ab.e_W + r_ba.e_W).norm(), 1e-3) << what;
-      EXPECT_LT((r_ab.p_W_a - r_ba.p_W_b).norm(), 1e-3) << what;
+      worst_e = std::max(worst_e, (r_ab.e_W + r_ba.e_W).norm());
+      worst_p = std::max(worst_p, (r_ab.p_W_a - r_ba.p_W_b).norm());
     }
+  }
+  std::printf("%s: worst mirror difference: distance %.3g m, e %.3g, points %.3g m\n", GetParam().c_str(), worst_d,
+              worst_e, worst_p);
+  if (isPlainFcl(GetParam())) {
+    // FCL as users get it is not symmetric (GJK / EPA from either side, no certified bound).
+    // Measured (seed 17, 5 per case), distance / e / points: fcl-libccd 8.3e-2 / 2 (a direction
+    // comes out reversed in one order: not asserted, |e_ab + e_ba| <= 2 always) / 3.35e-2;
+    // fcl-indep 3.95e-1 / 2.66e-3 / 9.52e-2. Asserted at ~2x.
+    const bool libccd = GetParam() == "fcl-libccd";
+    EXPECT_LE(worst_d, libccd ? 0.17 : 0.8);
+    if (!libccd) {
+      EXPECT_LE(worst_e, 6e-3);
+    }
+    EXPECT_LE(worst_p, libccd ? 0.07 : 0.2);
+  } else {
+    // Tolerance: the characterization table's distance tolerance (GJK from either side).
+    EXPECT_LE(worst_d, 1e-7);
+    EXPECT_LT(worst_e, 1e-3);
+    EXPECT_LT(worst_p, 1e-3);
   }
 }
 
-// A pair whose FCL query cannot run still returns finite numbers: coincident sphere centres
-// (no direction at all) and identical boxes (cores coincide).
+// A pair whose FCL query cannot run still returns finite numbers: identical boxes (cores coincide).
 TEST_P(FclCcdBackend, DegenerateInputsGiveFiniteSafeResults) {
   test::ModelBuilder b;
   const LinkIndex l1 = b.addLink("l1", 0, JointType::kFixed, Eigen::Isometry3d::Identity());
@@ -82,10 +104,18 @@ TEST_P(FclCcdBackend, DegenerateInputsGiveFiniteSafeResults) {
   makeDistanceBackend(GetParam(), model)->computeDistances(X, std::span<PairDistance>(&r, 1));
   EXPECT_TRUE(std::isfinite(r.distance) && r.e_W.allFinite() && r.p_W_a.allFinite());
   EXPECT_EQ(r.status, DistanceStatus::kPenetrating);
-  EXPECT_NEAR(r.distance, -0.2 - 0.03, 1e-12);  // true depth 0.2 (face normal), radii 0.03
+  if (GetParam() == "fcl-indep") {
+    // FCL's collide on coincident boxes: depth along a diagonal, 0.2 sqrt(2) (measured
+    // -0.3128 m): an under-estimate, on the safe side, above the pose-independent bound.
+    EXPECT_LE(r.distance, -0.2 - 0.03);
+    EXPECT_NEAR(r.distance, -0.2 * std::sqrt(2.0) - 0.03, 1e-9);
+  } else {
+    EXPECT_NEAR(r.distance, -0.2 - 0.03, 1e-12);  // true depth 0.2 (face normal), radii 0.03
+  }
 }
 
-INSTANTIATE_TEST_SUITE_P(All, FclCcdBackend, ::testing::Values("fcl-libccd", "fcl-indep", "ccd-mpr", "ccd-gjk"),
+INSTANTIATE_TEST_SUITE_P(All, FclCcdBackend, ::testing::Values("fcl-libccd-certified", "fcl-indep-certified", "fcl-libccd", "fcl-indep",
+                                                                  "ccd-mpr", "ccd-gjk"),
                          [](const auto& info) {
                            std::string n = info.param;
                            std::replace(n.begin(), n.end(), '-', '_');

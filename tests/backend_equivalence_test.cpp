@@ -2,8 +2,9 @@
 // models (models/justin, models/baxter, models/panda) and of a hand-built two-arm model with a
 // flat triangle and point clouds: per checked pair the distance error, split by the reference's
 // status into separated / penetrating cores; over-estimates (candidate - reference > kOverestimate,
-// the unsafe direction for collision avoidance) counted and asserted zero; under-estimates (safe
-// side) held to a stated per-backend tolerance; and the same n_p set from selectClosestPairs,
+// the unsafe direction for collision avoidance) counted and asserted zero for the certified
+// backends, bounded for the plain FCL ones; under-estimates (safe side) held to a stated
+// per-backend tolerance; and the same n_p set from selectClosestPairs,
 // where only near-ties (pairs whose reference distance is within the distance tolerance of the
 // n_p-th reference distance) may swap.
 // Configurations: DESIGN.md's standard workload (entangling motion, seed 2011) plus uniform ones.
@@ -39,35 +40,52 @@ using Eigen::Vector3d;
 // EPA within 1e-9; tests/equivalence_distance_test.cpp). Measured maxima: results/
 // backend_equivalence.md (long run, 100,000 configurations per model); each bound is the
 // measured worst over all four models with a margin of 2-10x. Over-estimates are held to
-// kOverestimate for every backend: the FCL backends report min(GJK's upper bound, the exact
+// kOverestimate for every certified backend: they report min(GJK's upper bound, the exact
 // separation along GJK's direction), a certified lower bound (backends/README.md).
 //
 //  backend    | separated (under-est.)                 | penetrating (under-est.)
-//  fcl-libccd | 1e-6: long run <= 1.43e-9 (Justin); GJK | 1e-1: long run 4.00e-2 (Justin), 2.97e-2
+//  fcl-libccd-certified
+//             | 1e-6: long run <= 1.43e-9 (Justin); GJK | 1e-1: long run 4.00e-2 (Justin), 2.97e-2
 //             |  early stop closed by the certified-gap |  (two_arms): cores GJK calls apart that are
 //             |  retry with the other FCL solver        |  not certified apart get only the fallback
 //             |                                        |  directions (FCL's EPA sees no intersection)
-//  fcl-indep  | 1e-6: as fcl-libccd ("Inside" retried  | 1.5e-1: long run 5.20e-2 (Justin):
+//  fcl-indep-certified
+//             | 1e-6: as fcl-libccd ("Inside" retried  | 1.5e-1: long run 5.20e-2 (Justin):
 //             |  with libccd's GJK)                    |  fcl::collide's EPA normal + fallbacks
-//  ccd-mpr    | 1e-6: as fcl-libccd (runs fcl-libccd)  | 6e-2: long run 2.63e-2 (Justin), 2.49e-2
+//  ccd-mpr    | 1e-6: as fcl-libccd-certified (runs it)  | 6e-2: long run 2.63e-2 (Justin), 2.49e-2
 //             |                                        |  (two_arms): MPR's portal direction is not
 //             |                                        |  the minimum translation (libccd's limit)
 //  ccd-gjk    | 1e-6: as fcl-libccd                    | 1e-6: long run <= 1.69e-12 (libccd EPA)
 // Long run at bc11ce8 (100,000 configurations per model, 787 s); before the status fix (cores
 // not certified apart were labelled separated and skipped the penetration step) all four were
-// up to 2.16e-1 low.
+// up to 2.16e-1 low. (The certified backends were named fcl-libccd / fcl-indep then.)
+//
+// The plain backends (one FCL call, FCL's default tolerance 1e-6, no certified bound) err both
+// ways; their tolerances are ~2x the short run's worst over the four models (800 configurations
+// each; the long run was not repeated for them), measured at the commit that added them:
+//  backend    | separated: under / over            | penetrating: under / over
+//  fcl-libccd | 0.3: 1.34e-1 (Justin) / 5e-2:      | 1e-3: 2.2e-16 / 4.65e-7 (Baxter)
+//             |  2.31e-2 (Justin chest/head: flat  |
+//             |  quad Convex vs sphere, GJK early  |
+//             |  stop)                             |
+//  fcl-indep  | 0.3: 1.08e-1 (Baxter) / 5e-2:      | 3.0: 1.68 (Justin: overlap without an FCL
+//             |  2.28e-2 (two_arms)                |  contact, pose-independent bound) / 3.7e-7
 constexpr double kOverestimate = 1e-9;
 struct Tolerance {
   double separated_m;    // reference - candidate when the reference reports separated cores
   double penetrating_m;  // reference - candidate when the reference reports intersecting cores
+  double overestimate_m = kOverestimate;  // candidate - reference, either class
 };
 const std::map<std::string, Tolerance> kTolerance = {
-    {"fcl-libccd", {1e-6, 1e-1}},
-    {"fcl-indep", {1e-6, 1.5e-1}},
+    {"fcl-libccd-certified", {1e-6, 1e-1}},
+    {"fcl-indep-certified", {1e-6, 1.5e-1}},
     {"ccd-mpr", {1e-6, 6e-2}},
     {"ccd-gjk", {1e-6, 1e-6}},
+    {"fcl-libccd", {0.3, 1e-3, 5e-2}},  // plain FCL: see the second table above
+    {"fcl-indep", {0.3, 3.0, 5e-2}},
 };
-const std::vector<std::string> kBackends = {"fcl-libccd", "fcl-indep", "ccd-mpr", "ccd-gjk"};
+const std::vector<std::string> kBackends = {"fcl-libccd-certified", "fcl-indep-certified", "ccd-mpr", "ccd-gjk",
+                                            "fcl-libccd", "fcl-indep"};
 
 Eigen::Isometry3d pose(double x, double y, double z, double angle = 0.0, Vector3d axis = Vector3d::UnitZ()) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -124,7 +142,7 @@ Model twoArmModel() {
 
 /// Worst errors of one backend on one model and one class (separated / penetrating cores).
 struct ClassStats {
-  std::size_t pairs = 0, over = 0, under_beyond = 0;
+  std::size_t pairs = 0, over = 0, over_beyond = 0, under_beyond = 0;
   double max_abs = 0, max_over = 0, max_under = 0;
 };
 struct Stats {
@@ -189,11 +207,12 @@ void compareAll(const std::string& label, const Model& model, const std::vector<
         cs.max_over = std::max(cs.max_over, dd);
         cs.max_under = std::max(cs.max_under, -dd);
         if (dd > kOverestimate) ++cs.over;
+        if (dd > tol.overestimate_m) ++cs.over_beyond;
         if (-dd > t) ++cs.under_beyond;
-        if ((dd > kOverestimate || -dd > t || !finite) && failed++ < 10) {
+        if ((dd > tol.overestimate_m || -dd > t || !finite) && failed++ < 10) {
           const auto& pr = model.checked_pairs[k];
           ADD_FAILURE() << name << " " << label << " config " << c << " pair " << model.volumes[pr.a].name << "/"
-                        << model.volumes[pr.b].name << (dd > kOverestimate ? " OVER-ESTIMATE (unsafe)" : " under-estimate")
+                        << model.volumes[pr.b].name << (dd > tol.overestimate_m ? " OVER-ESTIMATE (unsafe)" : " under-estimate")
                         << " d=" << got[k].distance << " ref=" << ref[k].distance << " dd=" << dd << " tol=" << t
                         << " status " << toString(got[k].status) << "/" << toString(ref[k].status);
         }
@@ -207,7 +226,7 @@ void compareAll(const std::string& label, const Model& model, const std::vector<
       for (const PairIndex p : got_set) {
         if (ref_set.count(p)) continue;
         const double t = ref[p].status == DistanceStatus::kPenetrating ? tol.penetrating_m : tol.separated_m;
-        if (ref[p].distance <= cut + t + kOverestimate) { ++s.near_tie_swaps; continue; }
+        if (ref[p].distance <= cut + t + tol.overestimate_m) { ++s.near_tie_swaps; continue; }
         ++s.selection_mismatch;
         if (failed++ < 10)
           ADD_FAILURE() << name << " " << label << " config " << c << ": selected pair " << p << " (ref d=" << ref[p].distance
@@ -216,7 +235,7 @@ void compareAll(const std::string& label, const Model& model, const std::vector<
       for (const PairIndex p : ref_set) {
         if (got_set.count(p)) continue;
         const double t = ref[p].status == DistanceStatus::kPenetrating ? tol.penetrating_m : tol.separated_m;
-        if (ref[p].distance >= cut - t - kOverestimate) continue;  // counted once above
+        if (ref[p].distance >= cut - t - tol.overestimate_m) continue;  // counted once above
         ++s.selection_mismatch;
         if (failed++ < 10)
           ADD_FAILURE() << name << " " << label << " config " << c << ": reference pair " << p << " (ref d="
@@ -226,7 +245,8 @@ void compareAll(const std::string& label, const Model& model, const std::vector<
   }
   for (const auto& name : kBackends) {
     const Stats& s = allStats()[label][name];
-    EXPECT_EQ(s.sep.over + s.pen.over, 0u) << name << " " << label << ": over-estimates beyond " << kOverestimate << " m";
+    EXPECT_EQ(s.sep.over_beyond + s.pen.over_beyond, 0u)
+        << name << " " << label << ": over-estimates beyond " << kTolerance.at(name).overestimate_m << " m";
     EXPECT_EQ(s.sep.under_beyond + s.pen.under_beyond, 0u) << name << " " << label << ": under-estimates beyond tolerance";
     EXPECT_EQ(s.selection_mismatch, 0u) << name << " " << label << ": n_p set differs beyond near-ties";
     EXPECT_EQ(s.non_finite, 0u) << name << " " << label;

@@ -29,6 +29,8 @@ struct Tolerance { double distance_m, witness_m; };
 // 50 samples per case, both orders; results/characterization.md) rounded up by ~10x.
 // "exact" shapes: sphere / capsule pairs (FCL analytic or GJK on FCL's own sphere/capsule).
 Tolerance toleranceFor(const std::string& backend, const std::string& shape_pair, const std::string& c);
+double plainOverestimate(const std::string& backend);
+bool isPlainFcl(const std::string& backend);
 
 std::vector<std::string> fclBackends() {
   std::vector<std::string> names;
@@ -99,9 +101,14 @@ TEST(Characterization, BackendsAgainstAnalyticTruth) {
                       s.samples, s.max_dd, s.max_witness, s.over_count, s.max_over);
         md << buf;
         EXPECT_EQ(s.non_finite, 0) << name << " " << key;
-        // The safe side: no distance above the truth by more than 1e-9 m (the table's threshold).
-        EXPECT_EQ(s.over_count, 0) << name << " " << key << ": " << s.over_count
-                                   << " over-estimates > 1e-9 m, largest " << s.max_over << " m";
+        // The safe side: no distance above the truth by more than 1e-9 m (the table's threshold);
+        // the plain FCL backends are not certified: their largest over-estimate is bounded.
+        if (isPlainFcl(name)) {
+          EXPECT_LE(s.max_over, plainOverestimate(name)) << name << " " << key;
+        } else {
+          EXPECT_EQ(s.over_count, 0) << name << " " << key << ": " << s.over_count
+                                     << " over-estimates > 1e-9 m, largest " << s.max_over << " m";
+        }
       }
       js << "\n    }";
     }
@@ -111,17 +118,48 @@ TEST(Characterization, BackendsAgainstAnalyticTruth) {
   if (std::getenv("SCA_WRITE_RESULTS")) write(std::filesystem::path(SCA_SOURCE_DIR) / "results");
 }
 
+// The plain FCL backends ("fcl-libccd", "fcl-indep": one FCL call, FCL's default tolerance 1e-6,
+// no certified bound) err both ways. Asserted per shape pair (max over its cases) at about 2x the
+// measured maximum of this test (seed 2011, 50 samples per case and order), measured values in
+// the comments [m]: |dd| / witness error. Their over-estimates are bounded by kPlainOverestimate
+// instead of being zero.
+//  shape pair      | fcl-libccd                         | fcl-indep
+//  box-box         | 1.4e-15 / 1.25e-2 (touching)       | 5.14e-1 (touching: no contact) / 1.0
+//  capsule-capsule | 5.89e-6 (parallel) / 5.1e-4        | 5.52e-1 (touching) / 4.72e-1
+//  sphere-capsule  | 1.36e-1 (touching: EPA) / 8.6e-2   | 6.8e-15 / 1.75e-1 (contact pos)
+//  sphere-sphere   | 1.88e-1 (overlap: no depth) / 1.88e-1 | 8.7e-16 / 1.88e-1 (contact pos)
+//  triangle-sphere | 2.49e-6 / 4.74e-4                  | 5.24e-2 (penetrating) / 7.68e-2
+Tolerance plainFclTolerance(const std::string& backend, const std::string& shape_pair) {
+  static const std::map<std::string, std::pair<Tolerance, Tolerance>> kPlain = {  // libccd, indep
+      {"box-box", {{1e-12, 3e-2}, {1.0, 2.0}}},
+      {"capsule-capsule", {{1.5e-5, 1.5e-3}, {1.0, 1.0}}},
+      {"sphere-capsule", {{0.3, 0.2}, {1e-12, 0.4}}},
+      {"sphere-sphere", {{0.4, 0.4}, {1e-12, 0.4}}},
+      {"triangle-sphere", {{6e-6, 1.5e-3}, {0.15, 0.2}}},
+  };
+  const auto it = kPlain.find(shape_pair);
+  if (it == kPlain.end()) return {0.0, 0.0};  // a new shape pair: measure it first
+  return backend == "fcl-libccd" ? it->second.first : it->second.second;
+}
+/// Largest over-estimate allowed for the plain FCL backends [m]: measured 9.43e-6 (fcl-libccd,
+/// sphere-capsule separated) and 1.45e-5 (fcl-indep, triangle-sphere edge region), x ~3.
+double plainOverestimate(const std::string& backend) { return backend == "fcl-libccd" ? 3e-5 : 4e-5; }
+bool isPlainFcl(const std::string& backend) { return backend == "fcl-libccd" || backend == "fcl-indep"; }
+
 // The asserted tolerance table (measured maxima in results/characterization.md, x ~5-10).
 //  backend     | sphere/capsule pairs, boxes | triangle (flat Convex core) | box-box touching
 //  reference   | 1e-12 / 1e-12               | 1e-12 / 1e-12               | 1e-12 / 1e-12
-//  fcl-libccd, | 1e-12 / 1e-12 (FCL analytic | 2e-8 / 1e-4 (GJK, tolerance | 1e-12 / 1e-12
+//  fcl-libccd- | 1e-12 / 1e-12 (FCL analytic | 2e-8 / 1e-4 (GJK, tolerance | 1e-12 / 1e-12
+//  certified,  |                             |                             |
 //  ccd-mpr,    |  routines; boxes: face-     |  1e-9; witness ~ sqrt(tol)) |
 //  ccd-gjk     |  normal candidates)         |                             |
-//  fcl-indep   | 1e-12 / 1e-12               | 1e-7 / 2e-4 (FCL's own GJK) | 1e-12 / 0.1 (contact pos
+//  fcl-indep-  | 1e-12 / 1e-12               | 1e-7 / 2e-4 (FCL's own GJK) | 1e-12 / 0.1 (contact pos
+//  certified   |                             |                             |
 //              |                             |                             |  of FCL's EPA off surface)
 Tolerance toleranceFor(const std::string& backend, const std::string& shape_pair, const std::string& c) {
   if (backend == "reference" || backend == "optimized") return {1e-12, 1e-12};
-  const bool indep = backend == "fcl-indep";
+  if (backend == "fcl-libccd" || backend == "fcl-indep") return plainFclTolerance(backend, shape_pair);
+  const bool indep = backend == "fcl-indep-certified";
   if (shape_pair == "triangle-sphere") return indep ? Tolerance{1e-7, 2e-4} : Tolerance{2e-8, 1e-4};
   if (indep && shape_pair == "box-box" && c == "touching") return {1e-12, 0.1};
   return {1e-12, 1e-12};

@@ -1,7 +1,7 @@
 // libccd 2.1 backends "ccd-mpr" and "ccd-gjk". libccd 2.1 has no distance query, so each
 // backend divides the work (backends/README.md):
-//   separated cores  -> the "fcl-libccd" backend (FCL 0.7's GJK on libccd, signed distance);
-//   intersecting cores (d' = 0, FCL status kPenetrating) -> libccd on our point hulls:
+//   separated cores  -> the "fcl-libccd-certified" backend (FCL 0.7's GJK on libccd, certified bound);
+//   intersecting cores (d' = 0) or cores not certified apart -> libccd on our point hulls:
 //     "ccd-mpr": ccdMPRPenetration, "ccd-gjk": ccdGJKPenetration (GJK + EPA).
 // <ccd/...> is included only here.
 #include <ccd/ccd.h>
@@ -22,7 +22,7 @@ using Eigen::Vector3d;
 /// libccd's iteration bound and tolerances (mpr_tolerance, epa_tolerance) [m].
 constexpr unsigned long kMaxIterations = 200;
 constexpr double kCcdTolerance = 1e-9;
-/// As fcl-libccd's: cores not certified apart when d + r_a + r_b <= this [m] (backends/README.md).
+/// As fcl-libccd-certified's: cores not certified apart when d + r_a + r_b <= this [m] (backends/README.md).
 constexpr double kCoresApartTolerance = 1e-9;
 
 /// A core (hull of world points) in libccd's callback form.
@@ -56,7 +56,7 @@ class CcdDistanceBackend final : public DistanceBackend {
  public:
   CcdDistanceBackend(const Model& model, Method method, std::string name)
       : name_(std::move(name)), method_(method),
-        separation_(makeDistanceBackend("fcl-libccd", model)), pairs_(model.checked_pairs) {
+        separation_(makeDistanceBackend("fcl-libccd-certified", model)), pairs_(model.checked_pairs) {
     std::size_t max_points = 1;
     for (const auto& v : model.volumes) {
       const auto core = backend_detail::computeConvexHull(v.p_L);  // throws on empty / NaN
@@ -151,13 +151,13 @@ class CcdDistanceBackend final : public DistanceBackend {
 
 const detail::DistanceRegistry::Registrar kRegisterMpr(
     "ccd-mpr",
-    "separated cores: FCL 0.7 GST_LIBCCD GJK distance; intersecting cores: libccd 2.1 ccdMPRPenetration on the "
+    "separated cores: fcl-libccd-certified (FCL 0.7 GST_LIBCCD); intersecting cores: libccd 2.1 ccdMPRPenetration on the "
     "point hulls (direction), depth = exact separation along it. Allocates (FCL).",
     [](const Model& m) { return std::make_unique<CcdDistanceBackend>(m, Method::kMpr, "ccd-mpr"); });
 
 const detail::DistanceRegistry::Registrar kRegisterGjk(
     "ccd-gjk",
-    "separated cores: FCL 0.7 GST_LIBCCD GJK distance; intersecting cores: libccd 2.1 ccdGJKPenetration "
+    "separated cores: fcl-libccd-certified (FCL 0.7 GST_LIBCCD); intersecting cores: libccd 2.1 ccdGJKPenetration "
     "(GJK + EPA) on the point hulls. Allocates (FCL, EPA).",
     [](const Model& m) { return std::make_unique<CcdDistanceBackend>(m, Method::kGjkEpa, "ccd-gjk"); });
 

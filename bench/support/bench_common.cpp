@@ -52,9 +52,14 @@ const BenchContext& initialize(int* argc, char** argv) {
 
 const BenchContext& context() { return *g_context; }
 
-void setPairCounters(benchmark::State& state, double pairs) {
+void setCycleCounters(benchmark::State& state) {
   using benchmark::Counter;
   state.counters["ns/cycle"] = Counter(1e-9, Counter::kIsIterationInvariantRate | Counter::kInvert);
+}
+
+void setPairCounters(benchmark::State& state, double pairs) {
+  using benchmark::Counter;
+  setCycleCounters(state);
   state.counters["ns/pair"] = Counter(pairs * 1e-9, Counter::kIsIterationInvariantRate | Counter::kInvert);
 }
 

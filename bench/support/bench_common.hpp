@@ -25,7 +25,10 @@ struct BenchContext {
 const BenchContext& initialize(int* argc, char** argv);
 const BenchContext& context();
 
-/// Counters for a benchmark that does `pairs` pair queries per iteration.
+/// Counters for a benchmark whose iteration is one cycle: ns/cycle.
+void setCycleCounters(benchmark::State& state);
+/// Counters for a benchmark whose iteration queries `pairs` pairs (the distance half): ns/cycle
+/// and ns/pair = ns/cycle / pairs.
 void setPairCounters(benchmark::State& state, double pairs);
 
 }  // namespace sca::bench
