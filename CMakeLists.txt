@@ -43,11 +43,31 @@ target_include_directories(sca PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(sca PUBLIC Eigen3::Eigen)
 
-# sca_add_part(NAME SOURCES... [DEPS ...]): an object library folded into libsca.
+# Include rules (README "Layout"): no part sees the whole tree. A part's include path is
+# include/ (the public interface) and a view of the tree built from symbolic links in the build
+# directory that holds only the folders and files the part may use (SEES), so that an include of
+# anything else fails to compile. tests/CMakeLists.txt proves it (layout_* tests).
+# sca_part_includes(TARGET SEES...): give TARGET that include context; the list is recorded as
+# the global property SCA_SEES_<TARGET>.
+function(sca_part_includes target)
+  set(view ${PROJECT_BINARY_DIR}/include_views/${target})
+  file(REMOVE_RECURSE ${view})  # removes the links, never what they point to
+  file(MAKE_DIRECTORY ${view})
+  foreach(entry ${ARGN})
+    get_filename_component(parent ${view}/${entry} DIRECTORY)
+    file(MAKE_DIRECTORY ${parent})
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${entry} ${view}/${entry} SYMBOLIC)
+  endforeach()
+  set_property(GLOBAL PROPERTY SCA_SEES_${target} ${ARGN})
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/include ${view})
+endfunction()
+
+# sca_add_part(NAME SOURCES... [DEPS ...] SEES ...): an object library folded into libsca,
+# compiled in the include context of sca_part_includes.
 function(sca_add_part name)
-  cmake_parse_arguments(P "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(P "" "" "SOURCES;DEPS;SEES" ${ARGN})
   add_library(${name} OBJECT ${P_SOURCES})
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR})
+  sca_part_includes(${name} ${P_SEES})
   target_link_libraries(${name} PRIVATE Eigen3::Eigen ${P_DEPS})
   target_sources(sca PRIVATE $<TARGET_OBJECTS:${name}>)
   if(P_DEPS)
@@ -55,6 +75,7 @@ function(sca_add_part name)
   endif()
 endfunction()
 
+add_subdirectory(core)
 add_subdirectory(src)
 add_subdirectory(io)
 add_subdirectory(reference)

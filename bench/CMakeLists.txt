@@ -5,7 +5,7 @@ file(GLOB SCA_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
 foreach(bench_source ${SCA_BENCHES})
   get_filename_component(bench_name ${bench_source} NAME_WE)
   add_executable(${bench_name} ${bench_source} ${SCA_BENCH_SUPPORT})
-  target_include_directories(${bench_name} PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(${bench_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # the library and bench/ only
   target_compile_definitions(${bench_name} PRIVATE SCA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(${bench_name} PRIVATE sca benchmark::benchmark)
   set_target_properties(${bench_name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -33,20 +33,18 @@ void cycle(benchmark::State& state, const sca::PipelineOptions& options) {
     state.SkipWithError(e.what());
     return;
   }
-  std::vector<sca::CycleInput> inputs;
+  std::vector<Eigen::VectorXd> velocities;
   std::mt19937 rng(250);
   std::normal_distribution<double> speed(0.0, 0.3);
-  for (const Eigen::VectorXd& q : ctx.configurations) {
-    sca::CycleInput in;
-    in.q = q;
-    in.qd = Eigen::VectorXd::NullaryExpr(model.dof(), [&] { return speed(rng); });
-    inputs.push_back(std::move(in));
-  }
+  for (std::size_t c = 0; c < ctx.configurations.size(); ++c)
+    velocities.push_back(Eigen::VectorXd::NullaryExpr(model.dof(), [&] { return speed(rng); }));
   sca::CycleOutput out = pipeline->makeOutput();
   std::size_t k = 0;
   for (auto _ : state) {
     pipeline->reset();
-    sca::CycleMode mode = pipeline->step(inputs[k++ % inputs.size()], out);
+    const std::size_t c = k++ % velocities.size();
+    const sca::CycleInput in{ctx.configurations[c], velocities[c]};  // views: nothing copied
+    sca::CycleMode mode = pipeline->step(in, out);
     benchmark::DoNotOptimize(mode);
     benchmark::ClobberMemory();
   }

@@ -1,11 +1,12 @@
-// Dynamics/<backend>: setConfiguration + massMatrix (18) + gravityTorques (32) on the standard
+// Dynamics/<backend>: computeLinkPoses (2) + setConfiguration + massMatrix (18) + gravityTorques (32) on the standard
 // workload's configurations (bench_common), for every registered dynamics backend, in one run.
-// Jacobians/<backend>: setConfiguration + one point Jacobian (19) per link.
+// Jacobians/<backend>: computeLinkPoses + setConfiguration + one point Jacobian (19) per link.
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "sca/dynamics.hpp"
+#include "sca/kinematics.hpp"
 #include "support/bench_common.hpp"
 
 namespace {
@@ -31,9 +32,12 @@ void massAndGravity(benchmark::State& state, const std::string& backend_name) {
   if (!backend) return;
   Eigen::MatrixXd M(n, n);
   Eigen::VectorXd g(n);
+  std::vector<Eigen::Isometry3d> X_WL(ctx.model.kinematics.links.size());
   std::size_t k = 0;
   for (auto _ : state) {
-    backend->setConfiguration(ctx.configurations[k++ % ctx.configurations.size()]);
+    const Eigen::VectorXd& q = ctx.configurations[k++ % ctx.configurations.size()];
+    sca::computeLinkPoses(ctx.model, q, X_WL);  // (2): the cycle's kinematics, for every backend
+    backend->setConfiguration(q, X_WL);
     backend->massMatrix(M);
     backend->gravityTorques(g);
     benchmark::DoNotOptimize(M.data());
@@ -51,9 +55,12 @@ void jacobians(benchmark::State& state, const std::string& backend_name) {
   if (!backend) return;
   Eigen::Matrix3Xd J(3, n);
   const Eigen::Vector3d p_L(0.01, 0.02, 0.03);
+  std::vector<Eigen::Isometry3d> X_WL(ctx.model.kinematics.links.size());
   std::size_t k = 0;
   for (auto _ : state) {
-    backend->setConfiguration(ctx.configurations[k++ % ctx.configurations.size()]);
+    const Eigen::VectorXd& q = ctx.configurations[k++ % ctx.configurations.size()];
+    sca::computeLinkPoses(ctx.model, q, X_WL);
+    backend->setConfiguration(q, X_WL);
     for (sca::LinkIndex l = 0; l < links; ++l) {
       backend->pointJacobian(l, p_L, J);
       benchmark::DoNotOptimize(J.data());

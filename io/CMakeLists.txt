@@ -3,5 +3,5 @@
 # control cycle. Depends on include/sca and the model validation of src/ (finalizeModel).
 file(GLOB SCA_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 sca_add_part(sca_io SOURCES ${SCA_IO_SOURCES}
-  DEPS urdfdom::urdfdom_model yaml-cpp tinyxml2::tinyxml2)
+  DEPS urdfdom::urdfdom_model yaml-cpp tinyxml2::tinyxml2 SEES io)
 target_include_directories(sca_io PRIVATE ${urdfdom_INCLUDE_DIRS})

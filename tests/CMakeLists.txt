@@ -27,3 +27,48 @@ add_test(NAME consumer_project
          COMMAND ${CMAKE_COMMAND} -DSCA_BINARY_DIR=${PROJECT_BINARY_DIR} -DSCA_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DSCA_SANITIZE=${SCA_SANITIZE}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(consumer_project PROPERTIES LABELS integration TIMEOUT 300)
+
+# Layout rules (README "Layout"), proved by compiling probes in a part's own include context
+# (sca_part_includes, the same SEES list as the part): an allowed include must compile, a
+# forbidden one must fail with "No such file". The probes are not part of the normal build.
+function(sca_layout_probe name part source)
+  add_library(${name} OBJECT EXCLUDE_FROM_ALL ${CMAKE_CURRENT_SOURCE_DIR}/layout/${source})
+  get_property(sees GLOBAL PROPERTY SCA_SEES_${part})
+  sca_part_includes(${name} ${sees})
+  target_link_libraries(${name} PRIVATE Eigen3::Eigen)
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target ${name})
+  set_tests_properties(${name} PROPERTIES LABELS layout)
+endfunction()
+sca_layout_probe(layout_optimized_may_include_core sca_optimized optimized_includes_core.cpp)
+# Passes only on the compiler's "No such file" for that header: any other failure fails.
+function(sca_layout_forbidden name part source header)
+  sca_layout_probe(${name} ${part} ${source})
+  set_tests_properties(${name} PROPERTIES PASS_REGULAR_EXPRESSION "${header}: No such file or directory")
+endfunction()
+sca_layout_forbidden(layout_optimized_cannot_include_reference sca_optimized optimized_includes_reference.cpp
+                     reference/controller/reference_pipeline.hpp)
+sca_layout_forbidden(layout_reference_cannot_include_optimized sca_reference reference_includes_optimized.cpp
+                     optimized/pipeline/optimized_pipeline.hpp)
+sca_layout_forbidden(layout_core_cannot_include_reference sca_core core_includes_reference.cpp
+                     reference/distance/gjk.hpp)
+sca_layout_forbidden(layout_core_cannot_include_optimized sca_core core_includes_optimized.cpp
+                     optimized/distance/ssv_query.hpp)
+sca_layout_forbidden(layout_tools_cannot_include_core sca_cli tools_includes_core.cpp core/cycle_frame.hpp)
+
+# The optimized part links no reference object code: no symbol its objects need is defined by
+# the reference part's objects (and likewise the other way round).
+add_test(NAME layout_optimized_links_no_reference
+         COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DUSER_NAME=sca_optimized -DPROVIDER_NAME=sca_reference
+                 "-DUSER=$<JOIN:$<TARGET_OBJECTS:sca_optimized>,|>" "-DPROVIDER=$<JOIN:$<TARGET_OBJECTS:sca_reference>,|>"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/layout/no_shared_objects.cmake)
+add_test(NAME layout_reference_links_no_optimized
+         COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DUSER_NAME=sca_reference -DPROVIDER_NAME=sca_optimized
+                 "-DUSER=$<JOIN:$<TARGET_OBJECTS:sca_reference>,|>" "-DPROVIDER=$<JOIN:$<TARGET_OBJECTS:sca_optimized>,|>"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/layout/no_shared_objects.cmake)
+add_test(NAME layout_core_links_no_implementation
+         COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DUSER_NAME=sca_core -DPROVIDER_NAME=sca_reference+sca_optimized
+                 "-DUSER=$<JOIN:$<TARGET_OBJECTS:sca_core>,|>"
+                 "-DPROVIDER=$<JOIN:$<TARGET_OBJECTS:sca_reference>;$<TARGET_OBJECTS:sca_optimized>,|>"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/layout/no_shared_objects.cmake)
+set_tests_properties(layout_optimized_links_no_reference layout_reference_links_no_optimized
+                     layout_core_links_no_implementation PROPERTIES LABELS layout)

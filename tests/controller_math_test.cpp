@@ -10,9 +10,9 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
-#include "reference/controller/avoidance.hpp"
+#include "core/formulas.hpp"
 
-namespace sca::reference {
+namespace sca::core {
 namespace {
 
 const FieldParameters kField{0.15, 25.0};
@@ -237,4 +237,4 @@ TEST(ControllerMath, ReconstructedEmergencyLogicCases) {
 }
 
 }  // namespace
-}  // namespace sca::reference
+}  // namespace sca::core

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "reference/distance/epa.hpp"
+#include "reference/distance/gjk.hpp"
 #include "sca/distance.hpp"
 #include "sca/kinematics.hpp"
 #include "support/test_support.hpp"
@@ -65,7 +65,7 @@ TEST(ReferenceBackend, MatchesSsvDistanceOnWorldPointsAndNeverAllocates) {
   std::vector<PairDistance> out(model.checked_pairs.size());
   std::vector<ContactPair> closest(3);
   std::mt19937 rng(11);
-  reference::EpaWorkspace ws;
+  core::EpaWorkspace ws;
   for (int i = 0; i < 500; ++i) {
     const auto X_WL = poses(model, test::randomConfiguration(model, rng));
     {

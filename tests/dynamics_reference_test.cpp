@@ -90,7 +90,7 @@ TEST(ReferenceDynamics, PendulumThroughFixedJointMatchesClosedForm) {
   const Model model = b.finish();
   ReferenceDynamics dyn(model);
   for (const double q : {0.0, 0.3, -1.2, 2.9}) {
-    dyn.setConfiguration(Eigen::VectorXd::Constant(1, q));
+    test::setConfiguration(dyn, model, Eigen::VectorXd::Constant(1, q));
     Eigen::MatrixXd M(1, 1);
     Eigen::VectorXd g(1);
     dyn.massMatrix(M);
@@ -137,7 +137,7 @@ TEST_P(ReferenceOnModels, PointJacobianMatchesCentralDifferencesOfForwardKinemat
   Eigen::Matrix3Xd J(3, n);
   for (int sample = 0; sample < 20; ++sample) {
     const Eigen::VectorXd q = test::randomConfiguration(model, rng);
-    dyn.setConfiguration(q);
+    test::setConfiguration(dyn, model, q);
     for (std::size_t link = 0; link < links; ++link) {
       const Eigen::Vector3d p_L = test::randomPose(rng).translation();
       dyn.pointJacobian(static_cast<LinkIndex>(link), p_L, J);
@@ -162,7 +162,7 @@ TEST_P(ReferenceOnModels, GravityTorquesAreTheGradientOfThePotentialEnergy) {
   Eigen::VectorXd g(model.dof());
   for (int sample = 0; sample < 50; ++sample) {
     const Eigen::VectorXd q = test::randomConfiguration(model, rng);
-    dyn.setConfiguration(q);
+    test::setConfiguration(dyn, model, q);
     dyn.gravityTorques(g);
     Eigen::VectorXd fd(model.dof());
     for (int i = 0; i < model.dof(); ++i) {
@@ -184,7 +184,7 @@ TEST_P(ReferenceOnModels, MassMatrixEqualsColumnsOfRneaAndIsSymmetricPositiveDef
   Eigen::VectorXd tau(n), tau0(n), g(n);
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
   for (int sample = 0; sample < 50; ++sample) {
-    dyn.setConfiguration(test::randomConfiguration(model, rng));
+    test::setConfiguration(dyn, model, test::randomConfiguration(model, rng));
     dyn.massMatrix(M);
     dyn.gravityTorques(g);
     dyn.inverseDynamics(zero, zero, tau0);  // = g(q)
@@ -214,12 +214,12 @@ TEST_P(ReferenceOnModels, RneaVelocityTermsSatisfyThePowerIdentity) {
     const Eigen::VectorXd q = test::randomConfiguration(model, rng);
     Eigen::VectorXd qd(n);
     for (int i = 0; i < n; ++i) qd[i] = u(rng);
-    dyn.setConfiguration(q + kFdStep * qd);
+    test::setConfiguration(dyn, model, q + kFdStep * qd);
     dyn.massMatrix(M_plus);
-    dyn.setConfiguration(q - kFdStep * qd);
+    test::setConfiguration(dyn, model, q - kFdStep * qd);
     dyn.massMatrix(M_minus);
     const double half_qd_Mdot_qd = 0.5 * qd.dot((M_plus - M_minus) * qd) / (2 * kFdStep);
-    dyn.setConfiguration(q);
+    test::setConfiguration(dyn, model, q);
     dyn.gravityTorques(g);
     dyn.inverseDynamics(qd, Eigen::VectorXd::Zero(n), tau);
     const double qd_C_qd = qd.dot(tau - g);
@@ -239,13 +239,15 @@ TEST_P(ReferenceOnModels, HotCallsDoNotAllocate) {
   Eigen::VectorXd g(n), tau(n);
   Eigen::Matrix3Xd J(3, n);
   const Eigen::Vector3d p_L(0.1, -0.2, 0.3);
+  std::vector<Eigen::Isometry3d> X_WL(model.kinematics.links.size());
+  computeLinkPoses(model, q, X_WL);  // the cycle's forward kinematics, outside the backend
   g_malloc_calls = 0;
   std::int64_t news = 0;
   {
     test::AllocationCounter counter;
     g_count_mallocs = true;
     for (int rep = 0; rep < 3; ++rep) {
-      dyn.setConfiguration(q);
+      dyn.setConfiguration(q, X_WL);
       dyn.massMatrix(M);
       dyn.gravityTorques(g);
       for (LinkIndex link = 0; link < static_cast<LinkIndex>(model.kinematics.links.size()); ++link)

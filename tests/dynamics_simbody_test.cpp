@@ -38,8 +38,8 @@ Agreement compareBackends(const Model& model, std::uint32_t seed, int samples, c
   Agreement worst;
   for (int sample = 0; sample < samples; ++sample) {
     const Eigen::VectorXd q = test::randomConfiguration(model, rng);
-    ref->setConfiguration(q);
-    sim->setConfiguration(q);
+    test::setConfiguration(*ref, model, q);
+    test::setConfiguration(*sim, model, q);
     ref->massMatrix(M_ref);
     sim->massMatrix(M_sim);
     ref->gravityTorques(g_ref);

@@ -174,7 +174,7 @@ TEST_P(PipelineEquivalence, SameOutputsOnTheStandardWorkload) {
   std::map<CycleMode, int> modes;
   int failures = 0;
   for (std::size_t k = 0; k < qs.size() && failures < 20; ++k) {
-    CycleInput in;
+    test::CycleState in;
     in.q = qs[k];
     in.qd = Eigen::VectorXd::NullaryExpr(model.dof(), [&] { return speed(rng); });
     reference->reset();
@@ -204,7 +204,7 @@ TEST_P(PipelineEquivalence, SameOutputsAlongATrajectory) {
   std::normal_distribution<double> speed(0.0, 0.05);
   int failures = 0;
   for (std::size_t k = 0; k < qs.size() && failures < 20; ++k) {
-    CycleInput in;
+    test::CycleState in;
     in.q = qs[k];
     in.qd = Eigen::VectorXd::NullaryExpr(model.dof(), [&] { return speed(rng); });
     if (k % 3 == 0) in.q_r = Eigen::VectorXd::Constant(model.dofPosition(), 0.01 * static_cast<double>(k % 7));
@@ -238,22 +238,22 @@ TEST(PipelineEquivalenceBadInput, SameModeAndReason) {
   const auto optimized = makePipeline(model, opt_options);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  CycleInput good;
+  test::CycleState good;
   good.q = model.findConfiguration("home") ? model.findConfiguration("home")->q : Eigen::VectorXd::Zero(model.dof());
   good.qd = Eigen::VectorXd::Constant(model.dof(), 0.01);
-  std::vector<std::pair<std::string, CycleInput>> bad;
+  std::vector<std::pair<std::string, test::CycleState>> bad;
   auto add = [&](const std::string& name, auto edit) {
-    CycleInput in = good;
+    test::CycleState in = good;
     edit(in);
     bad.emplace_back(name, in);
   };
-  add("nan q", [&](CycleInput& in) { in.q[3] = nan; });
-  add("inf qd", [&](CycleInput& in) { in.qd[0] = inf; });
-  add("nan q_r", [&](CycleInput& in) { in.q_r = Eigen::VectorXd::Constant(model.dofPosition(), nan); });
-  add("short q", [&](CycleInput& in) { in.q.conservativeResize(model.dof() - 1); });
-  add("long qd", [&](CycleInput& in) { in.qd.conservativeResize(model.dof() + 2); });
-  add("empty qd", [&](CycleInput& in) { in.qd.resize(0); });
-  add("wrong q_r", [&](CycleInput& in) { in.q_r = Eigen::VectorXd::Zero(model.dofPosition() + 1); });
+  add("nan q", [&](test::CycleState& in) { in.q[3] = nan; });
+  add("inf qd", [&](test::CycleState& in) { in.qd[0] = inf; });
+  add("nan q_r", [&](test::CycleState& in) { in.q_r = Eigen::VectorXd::Constant(model.dofPosition(), nan); });
+  add("short q", [&](test::CycleState& in) { in.q.conservativeResize(model.dof() - 1); });
+  add("long qd", [&](test::CycleState& in) { in.qd.conservativeResize(model.dof() + 2); });
+  add("empty qd", [&](test::CycleState& in) { in.qd.resize(0); });
+  add("wrong q_r", [&](test::CycleState& in) { in.q_r = Eigen::VectorXd::Zero(model.dofPosition() + 1); });
   for (const auto& [name, in] : bad) {
     CycleOutput out_r = reference->makeOutput(), out_o = optimized->makeOutput();
     reference->reset();
@@ -290,19 +290,19 @@ TEST(PipelineEquivalenceAllocation, OptimizedStepDoesNotAllocate) {
   options.distance_backend = "optimized";
   const auto pipeline = makePipeline(model, options);
   CycleOutput out = pipeline->makeOutput();
-  std::vector<CycleInput> inputs;
+  std::vector<test::CycleState> inputs;
   std::mt19937 rng(11);
   std::normal_distribution<double> speed(0.0, 1.0);
   for (const Eigen::VectorXd& q : standardWorkload(model, {64, 0.5, 2011})) {
-    CycleInput in;
+    test::CycleState in;
     in.q = q;
     in.qd = Eigen::VectorXd::NullaryExpr(model.dof(), [&] { return speed(rng); });
     inputs.push_back(in);
   }
-  CycleInput nan_in = inputs[0];
+  test::CycleState nan_in = inputs[0];
   nan_in.q[0] = std::numeric_limits<double>::quiet_NaN();
   inputs.push_back(nan_in);
-  CycleInput short_in = inputs[0];
+  test::CycleState short_in = inputs[0];
   short_in.qd.resize(3);
   inputs.push_back(short_in);
   pipeline->step(inputs[0], out);

@@ -9,7 +9,6 @@
 
 #include <gtest/gtest.h>
 
-#include "reference/distance/epa.hpp"
 #include "reference/distance/gjk.hpp"
 #include "support/distance_check.hpp"
 
@@ -63,7 +62,7 @@ double maxDot(const std::vector<Vector3d>& p, const Vector3d& d) {
 
 TEST(GjkProperties, RadiiSubtractedAfterCoreQueryAndWitnessesOptimal) {
   std::mt19937 rng(21);
-  reference::EpaWorkspace ws;
+  core::EpaWorkspace ws;
   int separated = 0, penetrating = 0;
   for (int i = 0; i < 20000; ++i) {
     const Case c = randomCase(rng, i);
@@ -110,12 +109,12 @@ TEST(GjkProperties, RadiiSubtractedAfterCoreQueryAndWitnessesOptimal) {
 }
 
 TEST(GjkProperties, SubAlgorithmHandlesDegenerateSimplices) {
-  using reference::Simplex;
+  using core::Simplex;
   auto nearest = [](std::initializer_list<Vector3d> w) {
     Simplex s;
     int k = 0;
     for (const auto& p : w) s.push(p, k, k), ++k;
-    return reference::reduceToNearest(s);
+    return core::reduceToNearest(s);
   };
   // Repeated point, collinear triangle, coplanar tetrahedron: the answer of the non-degenerate hull.
   EXPECT_LT((nearest({Vector3d(1, 1, 0), Vector3d(1, 1, 0)}) - Vector3d(1, 1, 0)).norm(), 1e-15);
@@ -127,7 +126,7 @@ TEST(GjkProperties, SubAlgorithmHandlesDegenerateSimplices) {
 }
 
 TEST(GjkProperties, IdenticalAndNestedHulls) {
-  reference::EpaWorkspace ws;
+  core::EpaWorkspace ws;
   const std::vector<Vector3d> tet = {Vector3d(0, 0, 0), Vector3d(1, 0, 0), Vector3d(0, 1, 0), Vector3d(0, 0, 1)};
   // Identical cores: depth = the tetrahedron's least width (height onto the slanted face, 1/sqrt(3)).
   const PairDistance same = reference::ssvDistance(tet, 0.1, tet, 0.1, ws);

@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "reference/controller/avoidance.hpp"
+#include "core/formulas.hpp"
 #include "reference/controller/reference_pipeline.hpp"
 #include "sca/kinematics.hpp"
 #include "sca/model_io.hpp"
@@ -25,8 +25,8 @@ const Model& justin() {
   return model;
 }
 
-CycleInput input(const Model& model, const Eigen::VectorXd& q, const Eigen::VectorXd& qd = {}) {
-  CycleInput in;
+test::CycleState input(const Model& model, const Eigen::VectorXd& q, const Eigen::VectorXd& qd = {}) {
+  test::CycleState in;
   in.q = q;
   in.qd = qd.size() ? qd : Eigen::VectorXd::Zero(model.dof());
   return in;
@@ -52,9 +52,9 @@ struct TotalPotential {
     double E = 0.0;
     for (const std::size_t k : order) {
       const auto& pair = model.checked_pairs[k];
-      const reference::FieldParameters field{
+      const core::FieldParameters field{
           model.params.d_start, std::min(model.volumes[pair.a].F_max, model.volumes[pair.b].F_max)};
-      E += reference::repulsivePotential(all[k].distance, field);  // (14)
+      E += core::repulsivePotential(all[k].distance, field);  // (14)
     }
     return E;
   }
@@ -122,7 +122,7 @@ TEST(PipelineJustin, StepDoesNotAllocateWithReferenceBackends) {
   const auto pipeline = makePipeline(model);
   CycleOutput out = pipeline->makeOutput();
   std::mt19937 rng(5);
-  std::vector<CycleInput> inputs;
+  std::vector<test::CycleState> inputs;
   for (const auto& c : model.configurations)
     for (int k = 0; k < 4; ++k) {
       std::normal_distribution<double> speed(0.0, 0.5);

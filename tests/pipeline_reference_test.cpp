@@ -12,7 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "pipeline_test_models.hpp"
-#include "reference/controller/avoidance.hpp"
+#include "core/formulas.hpp"
 #include "reference/controller/reference_pipeline.hpp"
 #include "sca/kinematics.hpp"
 #include "sca/pipeline.hpp"
@@ -29,8 +29,8 @@ PipelineOptions sphereOptions() {
   return o;
 }
 
-CycleInput input(const Model& model, const Eigen::VectorXd& q, const Eigen::VectorXd& qd = {}) {
-  CycleInput in;
+test::CycleState input(const Model& model, const Eigen::VectorXd& q, const Eigen::VectorXd& qd = {}) {
+  test::CycleState in;
   in.q = q;
   in.qd = qd.size() ? qd : Eigen::VectorXd::Zero(model.dof());
   return in;
@@ -89,9 +89,9 @@ TEST(PipelineReference, ClosedLoopHoldsInDistanceCoordinatesForOnePair) {
     EXPECT_NEAR(r.d_dot_a, qd[0], 1e-14);
     EXPECT_NEAR(r.d_dot_b, qd[1], 1e-14);
     const Eigen::Vector2d qdd = pipeline.massMatrix().llt().solve(out.tau_coll);
-    const reference::FieldParameters field{0.15, 25.0};
-    const double F = reference::repulsiveForce(d, field);
-    const double k = reference::localStiffness(d, field);
+    const core::FieldParameters field{0.15, 25.0};
+    const double F = core::repulsiveForce(d, field);
+    const double k = core::localStiffness(d, field);
     const double m_rel = m_a * m_b / (m_a + m_b);
     const Eigen::Vector2d w(1.0, -1.0);
     const Eigen::Matrix2d D = 2.0 * model.params.zeta_2 * std::sqrt(k * m_rel) * w * w.transpose();
@@ -177,7 +177,7 @@ TEST(PipelineReference, BadInputEngagesBrakesWithReason) {
   const Eigen::VectorXd g0 = pipeline.gravityTorques();
   ASSERT_GT(g0.norm(), 1.0);
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
-  const auto expectBrakes = [&](CycleInput in, StopReason reason, const char* what) {
+  const auto expectBrakes = [&](test::CycleState in, StopReason reason, const char* what) {
     pipeline.reset();
     CycleMode mode{};
     EXPECT_NO_THROW(mode = pipeline.step(in, out)) << what;
@@ -188,7 +188,7 @@ TEST(PipelineReference, BadInputEngagesBrakesWithReason) {
     for (const std::int32_t i : model.torqueDofs()) EXPECT_NEAR(out.tau_cmd[i], g0[i], 1e-12) << what;
     for (const std::int32_t i : model.positionDofs()) EXPECT_EQ(out.tau_cmd[i], 0.0) << what;
   };
-  CycleInput in = input(model, q0);
+  test::CycleState in = input(model, q0);
   in.q[2] = nan;
   expectBrakes(in, StopReason::kNonFiniteInput, "NaN q");
   in = input(model, q0);
@@ -257,9 +257,9 @@ struct TotalPotential {
     double E = 0.0;
     for (const std::size_t k : order) {
       const auto& pair = model.checked_pairs[k];
-      const reference::FieldParameters field{
+      const core::FieldParameters field{
           model.params.d_start, std::min(model.volumes[pair.a].F_max, model.volumes[pair.b].F_max)};
-      E += reference::repulsivePotential(all[k].distance, field);  // (14)
+      E += core::repulsivePotential(all[k].distance, field);  // (14)
     }
     return E;
   }
@@ -394,7 +394,7 @@ TEST(PipelineReference, ImmovablePointOnTheWorldLink) {
       const double m_other = r.volume_a == post ? r.reflected_mass_b : r.reflected_mass_a;
       EXPECT_EQ(m_post, 0.0);  // immovable
       EXPECT_EQ(r.volume_a == post ? r.d_dot_a : r.d_dot_b, 0.0);
-      const double k_loc = reference::localStiffness(r.distance, {model.params.d_start, model.params.F_max});
+      const double k_loc = core::localStiffness(r.distance, {model.params.d_start, model.params.F_max});
       EXPECT_NEAR(r.damping, 2 * model.params.zeta_2 * std::sqrt(k_loc * m_other), 1e-9 * (1 + r.damping));
       expectFinite(out);
       ++seen;
@@ -437,7 +437,7 @@ TEST(PipelineReference, AdmittanceOfPositionControlledJoints) {
   for (int step = 0; step < 20000; ++step) pipeline.step(input(model, q), out);
   for (int k = 0; k < 2; ++k) EXPECT_NEAR(out.q_d[k] - q_r[k], tau_pc[k] / 1e4, 1e-9);
   // Explicit q_r is followed.
-  CycleInput in = input(model, q);
+  test::CycleState in = input(model, q);
   in.q_r = q_r + Eigen::Vector2d(0.1, -0.2);
   pipeline.step(in, out);
   EXPECT_NEAR(out.q_d[0] - in.q_r[0], tau_pc[0] / 1e4, 1e-6);
@@ -453,10 +453,10 @@ TEST(PipelineReference, StepDoesNotAllocate) {
     ReferencePipeline pipeline(m, sphereOptions());
     CycleOutput out = pipeline.makeOutput();
     std::mt19937 rng(9);
-    std::vector<CycleInput> inputs;
+    std::vector<test::CycleState> inputs;
     for (int k = 0; k < 50; ++k)
       inputs.push_back(input(m, test::randomConfiguration(m, rng), Eigen::VectorXd::Random(m.dof())));
-    CycleInput bad = inputs[0];
+    test::CycleState bad = inputs[0];
     bad.q[0] = std::numeric_limits<double>::quiet_NaN();
     pipeline.step(inputs[0], out);  // warm-up
     test::AllocationCounter counter;

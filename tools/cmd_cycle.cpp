@@ -20,10 +20,10 @@ int runCycle(const ParsedArgs& args, std::ostream& out) {
   options = resolveOptions(options);
   // An unknown name throws std::invalid_argument: main reports it as a usage error (status 2).
   const std::unique_ptr<Pipeline> pipeline = makePipeline(model, options);
-  CycleInput in;
-  in.q = selectConfiguration(model, args);
-  in.qd = Eigen::VectorXd::Zero(model.dof());
-  if (auto v = args.value("qd")) in.qd = parseVector(*v, model.dof(), "--qd");
+  const Eigen::VectorXd q = selectConfiguration(model, args);
+  Eigen::VectorXd qd = Eigen::VectorXd::Zero(model.dof());
+  if (auto v = args.value("qd")) qd = parseVector(*v, model.dof(), "--qd");
+  const CycleInput in{q, qd};
   CycleOutput result = pipeline->makeOutput();
   pipeline->step(in, result);
 

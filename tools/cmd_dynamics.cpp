@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "sca/dynamics.hpp"
+#include "sca/kinematics.hpp"
 #include "sca/model_io.hpp"
 #include "tools/cli.hpp"
 
@@ -21,7 +22,9 @@ int runDynamics(const ParsedArgs& args, std::ostream& out) {
   const auto n = model.dof();
   Eigen::MatrixXd M(n, n);
   Eigen::VectorXd g(n);
-  backend->setConfiguration(q);
+  std::vector<Eigen::Isometry3d> X_WL(model.kinematics.links.size());
+  computeLinkPoses(model, q, X_WL);  // (2), handed to the backend as a cycle does
+  backend->setConfiguration(q, X_WL);
   backend->massMatrix(M);
   backend->gravityTorques(g);
 

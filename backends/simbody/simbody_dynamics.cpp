@@ -5,6 +5,7 @@
 // (SimTK::Matrix / Vector temporaries): allocationFree() is false. Use this backend as a
 // cross-check and a speed baseline, not inside the real-time cycle.
 #include <memory>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -45,7 +46,10 @@ class SimbodyDynamics final : public DynamicsBackend {
 
   std::string_view name() const override { return "simbody"; }
   bool allocationFree() const override { return false; }
-  void setConfiguration(const Eigen::Ref<const Eigen::VectorXd>& q) override { system_.setConfiguration(q); }
+  /// Simbody realizes its own kinematics from q: the caller's poses are not used.
+  void setConfiguration(const Eigen::Ref<const Eigen::VectorXd>& q, std::span<const Eigen::Isometry3d>) override {
+    system_.setConfiguration(q);
+  }
   void massMatrix(Eigen::Ref<Eigen::MatrixXd> M) override { system_.massMatrix(M); }
   void gravityTorques(Eigen::Ref<Eigen::VectorXd> g) override { system_.gravityTorques(g); }
   void pointJacobian(LinkIndex link, const Eigen::Vector3d& p_L, Eigen::Ref<Eigen::Matrix3Xd> J_W) override {

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "sca/backend_info.hpp"
 #include "sca/model.hpp"
 
 namespace sca {
@@ -54,14 +55,10 @@ class DistanceBackend {
   virtual bool allocationFree() const = 0;
   /// Distances and witness points of every checked pair of the model the backend was made for,
   /// at the given link poses.  (2)-(5)
-  /// @pre X_WL.size() == links, out.size() == model.checked_pairs.size(). Never throws.
+  /// @pre X_WL.size() == links, out.size() == model.checked_pairs.size() (checked in debug
+  /// builds by the reference and optimized backends). Never throws.
   virtual void computeDistances(std::span<const Eigen::Isometry3d> X_WL,
                                 std::span<PairDistance> out) = 0;
-};
-
-struct BackendInfo {
-  std::string name;
-  std::string description;
 };
 
 /// Create a distance backend for `model` by name ("reference", "fcl-libccd", ...).

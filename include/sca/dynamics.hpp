@@ -4,12 +4,14 @@
 /// g(q) (10), (32), and Jacobians of points fixed on links (19), (20).
 
 #include <memory>
+#include <span>
 #include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
-#include "sca/distance.hpp"  // BackendInfo
+#include "sca/backend_info.hpp"
 #include "sca/model.hpp"
 
 namespace sca {
@@ -19,8 +21,13 @@ class DynamicsBackend {
   virtual ~DynamicsBackend() = default;
   virtual std::string_view name() const = 0;
   virtual bool allocationFree() const = 0;
-  /// Set the configuration every following query refers to. @pre q.size() == dof.
-  virtual void setConfiguration(const Eigen::Ref<const Eigen::VectorXd>& q) = 0;
+  /// Set the configuration every following query refers to, with the link poses the caller's
+  /// forward kinematics computed for it, so that a cycle runs forward kinematics once (2):
+  /// X_WL = computeLinkPoses(model, q) (sca/kinematics.hpp). A backend that keeps its own
+  /// kinematics (Simbody) uses q only.
+  /// @pre q.size() == dof, X_WL.size() == links and X_WL are the poses at q.
+  virtual void setConfiguration(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                std::span<const Eigen::Isometry3d> X_WL) = 0;
   /// Joint-space mass matrix M(q) (18). @pre M is dof x dof.
   virtual void massMatrix(Eigen::Ref<Eigen::MatrixXd> M) = 0;
   /// Gravity torques g(q): the joint torques that hold the robot still against gravity, the

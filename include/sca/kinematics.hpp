@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// Forward kinematics (2): the pose of every link frame in the world, and volumes' generating
-/// points in the world. Reference implementation, shared by tools and tests.
+/// points in the world. One implementation (core/kinematics.cpp), shared by both pipelines, tools
+/// and tests; a cycle runs it once and hands the poses to the dynamics (dynamics.hpp).
 
 #include <span>
 

@@ -53,12 +53,18 @@ std::string_view toString(CycleMode mode);
 std::string_view toString(StopReason reason);
 std::string_view toString(PairAction action);
 
+/// A read-only view of a caller-owned vector: binds without a copy (or an allocation) to an
+/// Eigen::VectorXd, a segment of one or an Eigen::Map of the controller's own buffer.
+using VectorView = Eigen::Ref<const Eigen::VectorXd>;
+
+/// The measured state of one cycle, as views of the caller's vectors (nothing is copied):
+/// `sca::CycleInput in{q, qd};` or `{q, qd, q_r}`. The viewed vectors must outlive the step().
 struct CycleInput {
-  Eigen::VectorXd q;    ///< measured joint positions, model.dof()
-  Eigen::VectorXd qd;   ///< measured joint velocities, model.dof()
+  VectorView q;   ///< measured joint positions, model.dof()
+  VectorView qd;  ///< measured joint velocities, model.dof()
   /// Reference positions q_r of the position-controlled joints (31), model.dofPosition() entries
-  /// in the order of Model::positionDofs(). Empty: hold the q of the first cycle.
-  Eigen::VectorXd q_r;
+  /// in the order of Model::positionDofs(). Empty (the default): hold the q of the first cycle.
+  VectorView q_r = Eigen::Map<const Eigen::VectorXd>(nullptr, 0);
 };
 
 struct PairReport {
@@ -107,7 +113,9 @@ class Pipeline {
   virtual std::string_view name() const = 0;
   /// Output buffers sized for the model (call once, outside the loop).
   virtual CycleOutput makeOutput() const = 0;
-  /// Run one cycle. See the file comment for the contract.
+  /// Run one cycle. See the file comment for the contract. Sizes and finiteness of `in` and the
+  /// sizes of `out` are not preconditions: they are checked every cycle and engage the brakes.
+  /// @pre the views of `in` do not alias a vector of `out` (checked in debug builds).
   virtual CycleMode step(const CycleInput& in, CycleOutput& out) = 0;
   /// Release latched brakes and the admittance state (next step starts afresh).
   virtual void reset() = 0;

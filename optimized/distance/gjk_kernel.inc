@@ -253,9 +253,9 @@ CoreResult gjk(const Hull& a, const Hull& b) {
   V3 v = s.w[0];
   double lower = 0.0;
   bool intersecting = false, converged = false;
-  for (int it = 1; it <= kGjkMaxIterations; ++it) {
+  for (int it = 1; it <= core::kGjkMaxIterations; ++it) {
     const double vv = norm2(v);
-    if (vv <= kIntersectTol * kIntersectTol) {
+    if (vv <= core::kGjkIntersectTol * core::kGjkIntersectTol) {
       intersecting = converged = true;
       break;
     }
@@ -266,7 +266,7 @@ CoreResult gjk(const Hull& a, const Hull& b) {
     lower = std::max(lower, dot(w, v) / v_norm);
     bool known = false;
     for (int k = 0; k < s.size; ++k) known |= (s.ia[k] == ia) & (s.ib[k] == ib);
-    if (v_norm - lower <= kGjkAbsTol + kGjkRelTol * v_norm || known) {
+    if (v_norm - lower <= core::kGjkAbsTol + core::kGjkRelTol * v_norm || known) {
       converged = true;
       break;
     }

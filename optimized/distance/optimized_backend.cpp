@@ -1,6 +1,8 @@
 // The optimized distance backend: SoA points, vectorized (2), closed forms and lean GJK (3)-(5).
 #include "optimized/distance/optimized_backend.hpp"
 
+#include <algorithm>
+#include <cassert>
 #include <memory>
 
 #include "src/registry.hpp"
@@ -36,9 +38,14 @@ OptimizedDistanceBackend::OptimizedDistanceBackend(const Model& model)
     z_L_.push_back(0.0);
     pose_offset_.push_back(0);
   }
+  std::size_t max_points = 1;
+  for (const CollisionVolume& vol : model.volumes) max_points = std::max(max_points, vol.p_L.size());
+  hull_a_.assign(max_points, Eigen::Vector3d::Zero());
+  hull_b_.assign(max_points, Eigen::Vector3d::Zero());
   x_W_.resize(x_L_.size());
   y_W_.resize(x_L_.size());
   z_W_.resize(x_L_.size());
+  pair_count_ = model.checked_pairs.size();
   for (std::size_t k = 0; k < model.checked_pairs.size(); ++k) {
     const VolumePair& vp = model.checked_pairs[k];
     const CollisionVolume& a = model.volumes[vp.a];
@@ -54,24 +61,32 @@ OptimizedDistanceBackend::OptimizedDistanceBackend(const Model& model)
 }
 
 void OptimizedDistanceBackend::write(const PairRecord& p, const CoreResult& core, PairDistance& out) {
-  const SsvResult r = finishSsv(hull(p.off_a, p.n_a), p.r_a, hull(p.off_b, p.n_b), p.r_b, core, epa_);
-  out.distance = r.distance;
-  out.p_W_a = {r.p_a.x, r.p_a.y, r.p_a.z};
-  out.p_W_b = {r.p_b.x, r.p_b.y, r.p_b.z};
-  out.e_W = {r.e.x, r.e.y, r.e.z};
-  out.status = r.status == QueryStatus::kSeparated     ? DistanceStatus::kSeparated
-               : r.status == QueryStatus::kPenetrating ? DistanceStatus::kPenetrating
-                                                       : DistanceStatus::kNotConverged;
+  const Eigen::Vector3d p_a(core.p_a.x, core.p_a.y, core.p_a.z), p_b(core.p_b.x, core.p_b.y, core.p_b.z);
+  // (3)-(5) by the core's swept-sphere rule; intersecting cores go to the core's penetration stage.
+  if (!core.intersecting && core::separatedSweptSpheres(p_a, p_b, p_b - p_a, core.distance, core.converged, p.r_a,
+                                                        p.r_b, out))
+    return;
+  out = penetrating(p, p_a, p_b);
+}
+
+PairDistance OptimizedDistanceBackend::penetrating(const PairRecord& p, const Eigen::Vector3d& p_a,
+                                                   const Eigen::Vector3d& p_b) {
+  for (std::int32_t k = 0; k < p.n_a; ++k) hull_a_[k] = {x_W_[p.off_a + k], y_W_[p.off_a + k], z_W_[p.off_a + k]};
+  for (std::int32_t k = 0; k < p.n_b; ++k) hull_b_[k] = {x_W_[p.off_b + k], y_W_[p.off_b + k], z_W_[p.off_b + k]};
+  return core::penetratingSweptSpheres({hull_a_.data(), static_cast<std::size_t>(p.n_a)}, p.r_a,
+                                       {hull_b_.data(), static_cast<std::size_t>(p.n_b)}, p.r_b, p_a, p_b, epa_);
 }
 
 void OptimizedDistanceBackend::computeDistances(std::span<const Eigen::Isometry3d> X_WL,
                                                 std::span<PairDistance> out) {
+  assert(X_WL.size() == link_count_ && out.size() == pair_count_ &&
+         "computeDistances: X_WL.size() == links, out.size() == checked pairs");
   const PointsSoA p_L{x_L_.data(), y_L_.data(), z_L_.data(), pose_offset_.data(), x_L_.size()};
   transform_(p_L, X_WL.data()->data(), x_W_.data(), y_W_.data(), z_W_.data());  // (2)
 
   auto separatedOrPenetrating = [](V3 p_a, V3 p_b) {
     const double d = std::sqrt(norm2(p_b - p_a));
-    return CoreResult{p_a, p_b, d, !(d > kIntersectTol), true};
+    return CoreResult{p_a, p_b, d, !(d > core::kGjkIntersectTol), true};
   };
   for (const PairRecord& p : pp_)
     write(p, separatedOrPenetrating(point(p.off_a), point(p.off_b)), out[p.out]);

@@ -5,32 +5,19 @@
 ///    segment-segment (Ericson, "Real-Time Collision Detection", 2005, 5.1.2 and 5.1.9, with the
 ///    degenerate cases: zero-length segments, parallel segments);
 ///  - a lean GJK for hulls of 3+ points (fixed simplex storage, Voronoi-region sub-algorithm,
-///    support over contiguous SoA points), with the reference's termination rule and tolerances;
-///  - the penetration stage for intersecting cores (flat cases exact, EPA otherwise), which follows
-///    the conventions of reference/distance/epa.hpp (e_W sign, witness points, kNotConverged) so
-///    that both backends report the same signed distance and direction.
+///    support over contiguous SoA points), with the termination rule and tolerances of
+///    core/tolerances.hpp, shared with the reference GJK.
+/// The swept-sphere rule (3)-(5) and the penetration stage for intersecting cores are the core's
+/// (core/epa.hpp), called by the backend (optimized_backend.cpp); see optimized/README.md.
 /// Nothing here allocates or throws; results are always finite.
 
 #include <array>
 #include <cmath>
 #include <cstdint>
 
-namespace sca::optimized {
+#include "core/tolerances.hpp"
 
-// The reference's tolerances (reference/distance/gjk.hpp, epa.hpp), restated: the two backends
-// must stop at the same accuracy and classify "intersecting" at the same |v|.
-inline constexpr double kGjkRelTol = 1e-10;
-inline constexpr double kGjkAbsTol = 1e-12;
-inline constexpr double kIntersectTol = 1e-12;  ///< [m] |v| at or below: cores intersect
-inline constexpr int kGjkMaxIterations = 64;
-inline constexpr double kFlatAbsTol = 1e-12;
-inline constexpr double kFlatRelTol = 1e-9;
-inline constexpr double kEpaAbsTol = 1e-12;
-inline constexpr double kEpaRelTol = 1e-10;
-inline constexpr int kEpaMaxIterations = 64;
-inline constexpr int kEpaMaxVertices = 4 + kEpaMaxIterations;
-inline constexpr int kEpaMaxFaces = 2 * kEpaMaxVertices;
-inline constexpr int kEpaMaxHorizon = 3 * kEpaMaxFaces;
+namespace sca::optimized {
 
 struct V3 {
   double x, y, z;
@@ -53,15 +40,6 @@ struct Hull {
   const double* z;
   std::int32_t n;
   V3 operator[](std::int32_t k) const { return {x[k], y[k], z[k]}; }
-};
-
-enum class QueryStatus : std::uint8_t { kSeparated, kPenetrating, kNotConverged };
-
-/// Result of one swept-sphere pair, same meaning as sca::PairDistance.
-struct SsvResult {
-  double distance;
-  V3 p_a, p_b, e;
-  QueryStatus status;
 };
 
 /// Closest points of the cores: x'_a, x'_b and whether the closed form / GJK found them apart.
@@ -113,29 +91,8 @@ inline V3 closestPointSegment(V3 p, V3 q, V3 x) {
   return p + clamp01(dot(x - p, d) / dd) * d;
 }
 
-/// Fixed storage of the penetration stage (~20 kB), owned by the backend.
-struct EpaStorage {
-  struct Vertex {
-    V3 z;
-    std::int32_t ia, ib;
-  };
-  struct Face {
-    std::array<std::int32_t, 3> v;
-    V3 n;
-    double offset;
-    bool alive;
-  };
-  struct Edge {
-    std::int32_t from, to;
-  };
-  std::array<Vertex, kEpaMaxVertices> vertices;
-  std::array<Face, kEpaMaxFaces> faces;
-  std::array<Edge, kEpaMaxHorizon> horizon;
-  int vertex_count = 0, face_count = 0, horizon_count = 0;
-};
-
 /// GJK on conv(a) and conv(b) (any point counts >= 1; see Hull for the padding). Same
-/// termination rule and tolerances as the reference; the kernels differ only in the support search.
+/// termination rule and tolerances as the reference (core/tolerances.hpp); the kernels differ only in the support search.
 using GjkKernel = CoreResult (*)(const Hull& a, const Hull& b);
 namespace gjk_scalar {
 CoreResult gjk(const Hull& a, const Hull& b);
@@ -148,28 +105,5 @@ GjkKernel selectGjkKernel();
 const char* gjkKernelName();  ///< "avx2" or "scalar"
 /// selectGjkKernel()(a, b).
 CoreResult gjkCores(const Hull& a, const Hull& b);
-
-/// Swept-sphere result from core closest points (3)-(5); when the cores intersect, runs the
-/// penetration stage (same conventions as the reference's penetrationDepth).
-/// The penetration branch of finishSsv (out of line: rare).
-SsvResult penetratingSsv(const Hull& a, double r_a, const Hull& b, double r_b, const CoreResult& core,
-                         EpaStorage& epa);
-
-inline SsvResult finishSsv(const Hull& a, double r_a, const Hull& b, double r_b, const CoreResult& core,
-                           EpaStorage& epa) {
-  const V3 v = core.p_b - core.p_a;
-  const double v_norm = std::sqrt(norm2(v));
-  if (!core.intersecting && v_norm > kIntersectTol) {
-    SsvResult out;
-    const V3 e = (1.0 / v_norm) * v;           // (4)
-    out.distance = core.distance - r_a - r_b;  // (3)
-    out.p_a = core.p_a + r_a * e;              // (4)
-    out.p_b = core.p_b - r_b * e;              // (5)
-    out.e = e;
-    out.status = core.converged ? QueryStatus::kSeparated : QueryStatus::kNotConverged;
-    return out;
-  }
-  return penetratingSsv(a, r_a, b, r_b, core, epa);
-}
 
 }  // namespace sca::optimized

@@ -1,21 +1,12 @@
 // The optimized control cycle, Pipeline "optimized". See optimized_pipeline.hpp.
 #include "optimized/pipeline/optimized_pipeline.hpp"
 
-#include <algorithm>
 #include <cmath>
-#include <limits>
 #include <span>
 
-#include "optimized/pipeline/field_math.hpp"
-#include "sca/kinematics.hpp"
 #include "src/registry.hpp"
 
 namespace sca::optimized {
-namespace {
-/// Inverse reflected mass J M^-1 J^T below which a contact point counts as immovable [1/kg]
-/// (the reference pipeline's threshold: the same points are immovable in both).
-constexpr double kImmovableInverseMass = 1e-12;
-}  // namespace
 
 OptimizedPipeline::OptimizedPipeline(const Model& model, const PipelineOptions& options) : model_(model), frame_(model) {
   // Empty backend names mean this implementation's defaults (pipeline.hpp, resolveOptions).
@@ -98,100 +89,57 @@ double OptimizedPipeline::inverseMass(LinkIndex link, const Eigen::VectorXd& J, 
 }
 
 CycleMode OptimizedPipeline::step(const CycleInput& in, CycleOutput& out) {
-  const AvoidanceParameters& p = model_.params;
-  // ---- validate inputs (sizes, then finiteness): CycleFrame, shared by every pipeline.
-  if (!frame_.beginCycle(in, out)) return out.mode;
-
-  // ---- steps 1-5.
-  computeLinkPoses(model_, in.q, X_WL_);
-  distance_->computeDistances(X_WL_, all_pairs_);
-  const std::size_t n_pairs =
-      selectClosestPairs(model_, all_pairs_, X_WL_, n_p_, std::span<ContactPair>(out.contacts.data(), n_p_));
-  out.n_pairs = n_pairs;
-
-  // ---- step 7: M, g; M = L^T L (tree-sparse).
-  dynamics_->setConfiguration(in.q);
-  dynamics_->massMatrix(M_);
-  dynamics_->gravityTorques(g_);
-  frame_.rememberGravity(g_);
-  if (!M_.allFinite() || !g_.allFinite()) return frame_.engageBrakes(StopReason::kNumericalFailure, out);
-  if (!factorize()) return frame_.engageBrakes(StopReason::kNumericalFailure, out);
-
-  // ---- steps 6, 8, 9, 12 per pair, over the support paths.
-  StopReason stop = StopReason::kNone;
-  bool any_max_force = false;
+  if (!frame_.beginCycle(in, out)) return out.mode;  // sizes, then finiteness
+  core::computeClosestPairs(model_, in.q, *distance_, X_WL_, all_pairs_, n_p_, out);  // steps 1-5
+  // Step 7: M (18), g (10); M = L^T L (tree-sparse).
+  if (!core::computeMassAndGravity(*dynamics_, in.q, X_WL_, M_, g_, frame_) || !factorize())
+    return frame_.engageBrakes(StopReason::kNumericalFailure, out);
+  // Steps 6, 8, 9, 12: the core's per-pair rules with this pipeline's support-path motion and torques.
   tau_coll_.setZero();
-  const auto immovableIfTiny = [](double inv_m) { return inv_m > kImmovableInverseMass ? inv_m : 0.0; };
-  for (std::size_t k = 0; k < n_pairs; ++k) {
-    const ContactPair& c = out.contacts[k];
-    PairReport& r = out.pairs[k];
-    r = PairReport{};
-    r.volume_a = c.volume_a;
-    r.volume_b = c.volume_b;
-    const double d = c.world.distance;
-    const Eigen::Vector3d& e = c.world.e_W;  // (21)
-    r.distance = d;
-    if (!std::isfinite(d) || !e.allFinite()) {
-      stop = StopReason::kNumericalFailure;
-      continue;
-    }
-    const Field field{p.d_start, std::min(model_.volumes[c.volume_a].F_max, model_.volumes[c.volume_b].F_max)};
+  const core::PairOutcomes outcomes = core::evaluatePairs(
+      model_, out, [&](const ContactPair& c) { return pairMotion(c, in.qd); },
+      [&](const ContactPair& c, double s) { addPairTorque(c, s); });
+  // Steps 10, 11 and the brake latch: admittance (31), tau_cmd (32).
+  return frame_.finishCycle(in, M_, tau_coll_, g_, outcomes.stop, outcomes.any_max_force, out);
+}
 
-    // (19), (23): J_i = e^T J_x,i and d_dot_i on the path of link a; likewise for b.
-    dynamics_->pointJacobian(c.link_a, c.p_La_a, J_x_a_);
-    dynamics_->pointJacobian(c.link_b, c.p_Lb_b, J_x_b_);
-    double d_dot_a = 0.0, d_dot_b = 0.0;
-    for (const std::int32_t* q = pathBegin(c.link_a); q != pathEnd(c.link_a); ++q) {
-      J_a_[*q] = J_x_a_.col(*q).dot(e);
-      d_dot_a += J_a_[*q] * in.qd[*q];
-    }
-    for (const std::int32_t* q = pathBegin(c.link_b); q != pathEnd(c.link_b); ++q) {
-      J_b_[*q] = J_x_b_.col(*q).dot(e);
-      d_dot_b += J_b_[*q] * in.qd[*q];
-    }
-    r.d_dot_a = d_dot_a;
-    r.d_dot_b = d_dot_b;
-
-    // (25) through the tree-sparse factor; immovable points as in the reference.
-    const double inv_m_a = immovableIfTiny(inverseMass(c.link_a, J_a_, x_a_));
-    const double inv_m_b = immovableIfTiny(inverseMass(c.link_b, J_b_, x_b_));
-    r.reflected_mass_a = inv_m_a > 0.0 ? 1.0 / inv_m_a : 0.0;
-    r.reflected_mass_b = inv_m_b > 0.0 ? 1.0 / inv_m_b : 0.0;
-    double inv_m_ab = 0.0;  // (17) drops J_i M^-1 J_j^T; the coupled variant keeps it
-    if (p.coupled_reflected_mass && inv_m_a > 0.0 && inv_m_b > 0.0)
-      for (const std::int32_t* q = pathBegin(c.link_a); q != pathEnd(c.link_a); ++q) inv_m_ab += x_a_[*q] * x_b_[*q];
-    double m_rel = relativeModeMass(inv_m_a, inv_m_b, inv_m_ab);
-    if (m_rel * kImmovableInverseMass > 1.0) m_rel = std::numeric_limits<double>::infinity();
-
-    // (33)-(36), overshoot model, reconstructed (37).
-    r.e_pair = pairKineticEnergy(d_dot_a, d_dot_b, inv_m_a, inv_m_b);
-    r.d_ke = kineticEnergyDistance(r.e_pair, field);
-    r.d_os = overshootDistance(d_dot_a, d_dot_b, p.d_os);
-    r.action = emergencyAction(d, isApproaching(d_dot_a, d_dot_b), r.d_ke, r.d_os, p.d_geom, p.d_start);
-    if (r.action == PairAction::kBrakeGeometric && stop == StopReason::kNone) stop = StopReason::kGeometricDistance;
-    if (r.action == PairAction::kBrakeOvershoot && stop == StopReason::kNone) stop = StopReason::kOvershootDistance;
-    if (r.action == PairAction::kMaxForce) any_max_force = true;
-
-    // (15) / F_max (37.3); damping (28); (29): tau += (J_j - J_i)^T (F - c (d_dot_j - d_dot_i))
-    // over the union of both paths.
-    r.force = r.action == PairAction::kMaxForce ? field.F_max : repulsiveForce(d, field);
-    r.damping = relativeModeDamping(localStiffness(d, field), m_rel, p.zeta_2);
-    const double s = r.force - r.damping * (d_dot_b - d_dot_a);
-    ++stamp_now_;
-    if (s != 0.0) {
-      for (const std::int32_t* q = pathBegin(c.link_b); q != pathEnd(c.link_b); ++q) {
-        tau_coll_[*q] += s * (J_b_[*q] - J_a_[*q]);
-        stamp_[*q] = stamp_now_;
-      }
-      for (const std::int32_t* q = pathBegin(c.link_a); q != pathEnd(c.link_a); ++q)
-        if (stamp_[*q] != stamp_now_) tau_coll_[*q] += s * (J_b_[*q] - J_a_[*q]);
-    }
-    // Back to all-zero for the next pair.
-    for (const std::int32_t* q = pathBegin(c.link_a); q != pathEnd(c.link_a); ++q) J_a_[*q] = x_a_[*q] = 0.0;
-    for (const std::int32_t* q = pathBegin(c.link_b); q != pathEnd(c.link_b); ++q) J_b_[*q] = x_b_[*q] = 0.0;
+core::PairMotion OptimizedPipeline::pairMotion(const ContactPair& c, const VectorView& qd) {
+  const Eigen::Vector3d& e = c.world.e_W;  // (21)
+  // (19), (22), (23): J_i = e^T J_x,i and d_dot_i on the path of link a; likewise for b (direct
+  // influence only, (12)).
+  dynamics_->pointJacobian(c.link_a, c.p_La_a, J_x_a_);
+  dynamics_->pointJacobian(c.link_b, c.p_Lb_b, J_x_b_);
+  core::PairMotion m;
+  for (const std::int32_t* q = pathBegin(c.link_a); q != pathEnd(c.link_a); ++q) {
+    J_a_[*q] = J_x_a_.col(*q).dot(e);
+    m.d_dot_a += J_a_[*q] * qd[*q];
   }
-  // ---- steps 10, 11 and the brake latch: admittance (31), tau_cmd (32) (CycleFrame).
-  return frame_.finishCycle(in, M_, tau_coll_, g_, stop, any_max_force, out);
+  for (const std::int32_t* q = pathBegin(c.link_b); q != pathEnd(c.link_b); ++q) {
+    J_b_[*q] = J_x_b_.col(*q).dot(e);
+    m.d_dot_b += J_b_[*q] * qd[*q];
+  }
+  // (24), (25) through the tree-sparse factor; the core's immovable-point rule.
+  m.inv_mass_a = core::movableInverseMass(inverseMass(c.link_a, J_a_, x_a_));
+  m.inv_mass_b = core::movableInverseMass(inverseMass(c.link_b, J_b_, x_b_));
+  if (core::keepsCoupling(model_.params, m.inv_mass_a, m.inv_mass_b))
+    for (const std::int32_t* q = pathBegin(c.link_a); q != pathEnd(c.link_a); ++q) m.inv_mass_ab += x_a_[*q] * x_b_[*q];
+  return m;
+}
+
+void OptimizedPipeline::addPairTorque(const ContactPair& c, double s) {
+  // (29): tau += (J_j - J_i)^T s over the union of both support paths.
+  ++stamp_now_;
+  if (s != 0.0) {
+    for (const std::int32_t* q = pathBegin(c.link_b); q != pathEnd(c.link_b); ++q) {
+      tau_coll_[*q] += s * (J_b_[*q] - J_a_[*q]);
+      stamp_[*q] = stamp_now_;
+    }
+    for (const std::int32_t* q = pathBegin(c.link_a); q != pathEnd(c.link_a); ++q)
+      if (stamp_[*q] != stamp_now_) tau_coll_[*q] += s * (J_b_[*q] - J_a_[*q]);
+  }
+  // Back to all-zero for the next pair.
+  for (const std::int32_t* q = pathBegin(c.link_a); q != pathEnd(c.link_a); ++q) J_a_[*q] = x_a_[*q] = 0.0;
+  for (const std::int32_t* q = pathBegin(c.link_b); q != pathEnd(c.link_b); ++q) J_b_[*q] = x_b_[*q] = 0.0;
 }
 
 namespace {

@@ -12,6 +12,8 @@
 ///  - e^T J_x (23), d_dot (23) and the torque update (29) over the support paths only;
 ///  - every buffer sized in the constructor (fixed capacity), nothing allocated in step().
 /// Dynamics (M, g, point Jacobians) by the backend named in the options (default "reference").
+/// Formulas, per-pair rules (core/pair_rules.hpp), forward kinematics, n_p selection and the
+/// cycle frame are the core's; this class keeps only what it does faster.
 /// Internal header: the public interface is sca::Pipeline.
 
 #include <cstdint>
@@ -21,10 +23,12 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "core/cycle_frame.hpp"
+#include "core/cycle_steps.hpp"
+#include "core/pair_rules.hpp"
 #include "sca/distance.hpp"
 #include "sca/dynamics.hpp"
 #include "sca/model.hpp"
-#include "sca/cycle_frame.hpp"
 #include "sca/pipeline.hpp"
 
 namespace sca::optimized {
@@ -40,6 +44,10 @@ class OptimizedPipeline final : public Pipeline {
   void reset() override;
 
  private:
+  /// Step 6 and (25) for one pair over the support paths: J_a_, J_b_, x_a_, x_b_ filled there.
+  core::PairMotion pairMotion(const ContactPair& c, const VectorView& qd);
+  /// (29) for one pair over the union of both paths; then J_a_, J_b_, x_a_, x_b_ back to zero.
+  void addPairTorque(const ContactPair& c, double s);
   /// M = L^T L in place on the lower triangle of L_ (ancestor entries only). False if M is not
   /// positive definite.
   bool factorize();
@@ -71,7 +79,7 @@ class OptimizedPipeline final : public Pipeline {
   std::vector<std::uint32_t> stamp_;  ///< per dof: pair counter, for the union of two paths
   std::uint32_t stamp_now_ = 0;
 
-  CycleFrame frame_;  ///< validation, brakes, admittance (31), tau_cmd (32): shared by every pipeline
+  core::CycleFrame frame_;  ///< validation, brakes, admittance (31), tau_cmd (32): shared by every pipeline
 };
 
 }  // namespace sca::optimized

@@ -10,8 +10,9 @@
 ///      inverse reflected masses J_i M^-1 J_i^T (25), force (15) / F_max (37.3), damping (28)
 ///      -> tau_coll (29) -> split (30) -> admittance (31) -> tau_cmd (32) -> emergency logic (37).
 ///
-/// The emergency logic is a RECONSTRUCTION of the paper's missing eq. (37) (see avoidance.hpp
-/// and reference/controller/README.md).
+/// The emergency logic is a RECONSTRUCTION of the paper's missing eq. (37) (see core/formulas.hpp
+/// and reference/controller/README.md). Formulas, per-pair rules and the cycle frame are the
+/// core's (core/); this class computes the dense Jacobians, speeds and inverse masses.
 
 #include <memory>
 #include <vector>
@@ -20,10 +21,12 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "core/cycle_frame.hpp"
+#include "core/cycle_steps.hpp"
+#include "core/pair_rules.hpp"
 #include "sca/distance.hpp"
 #include "sca/dynamics.hpp"
 #include "sca/model.hpp"
-#include "sca/cycle_frame.hpp"
 #include "sca/pipeline.hpp"
 
 namespace sca::reference {
@@ -45,6 +48,10 @@ class ReferencePipeline final : public Pipeline {
   const Eigen::VectorXd& gravityTorques() const { return g_; }
 
  private:
+  /// Step 7: M(q), g(q) at the poses of this cycle, and M = L L^T. False: numerical failure.
+  bool computeDynamics(const VectorView& q);
+  /// Step 6 and (25) for one pair: J_a_, J_b_ (23), the speeds and inverse reflected masses.
+  core::PairMotion pairMotion(const ContactPair& c, const VectorView& qd);
 
   Model model_;
   std::unique_ptr<DistanceBackend> distance_;
@@ -62,7 +69,7 @@ class ReferencePipeline final : public Pipeline {
   Eigen::VectorXd Linv_J_a_, Linv_J_b_;  ///< L^-1 J_i^T, L^-1 J_j^T with M = L L^T (25)
   Eigen::VectorXd tau_coll_;
 
-  CycleFrame frame_;  ///< validation, brakes, admittance (31), tau_cmd (32): shared by every pipeline
+  core::CycleFrame frame_;  ///< validation, brakes, admittance (31), tau_cmd (32): shared by every pipeline
 };
 
 }  // namespace sca::reference

@@ -1,13 +1,15 @@
 // The reference distance backend: GJK + EPA on swept-sphere volumes, (2)-(5).
 #include "reference/distance/reference_backend.hpp"
 
+#include <cassert>
 #include <memory>
 
 #include "src/registry.hpp"
 
 namespace sca::reference {
 
-ReferenceDistanceBackend::ReferenceDistanceBackend(const Model& model) : pairs_(model.checked_pairs) {
+ReferenceDistanceBackend::ReferenceDistanceBackend(const Model& model)
+    : link_count_(model.kinematics.links.size()), pairs_(model.checked_pairs) {
   volumes_.reserve(model.volumes.size());
   for (const CollisionVolume& v : model.volumes) {
     volumes_.push_back({v.link, v.radius, static_cast<std::int32_t>(p_L_.size()),
@@ -19,6 +21,8 @@ ReferenceDistanceBackend::ReferenceDistanceBackend(const Model& model) : pairs_(
 
 void ReferenceDistanceBackend::computeDistances(std::span<const Eigen::Isometry3d> X_WL,
                                                 std::span<PairDistance> out) {
+  assert(X_WL.size() == link_count_ && out.size() == pairs_.size() &&
+         "computeDistances: X_WL.size() == links, out.size() == checked pairs");
   for (const VolumeData& v : volumes_) {
     const Eigen::Isometry3d& X_WLv = X_WL[v.link];
     for (std::int32_t k = v.first; k < v.first + v.count; ++k) p_W_[k] = X_WLv * p_L_[k];  // (2)

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
-/// The reference distance backend ("reference"): steps 2-3 of DESIGN.md. Exact (to the GJK/EPA
-/// tolerances of gjk.hpp / epa.hpp) for every swept-sphere volume pair: any number of
+/// The reference distance backend ("reference"): steps 2-3 of DESIGN.md: the reference GJK, then
+/// the core's swept-sphere rule and penetration stage. Exact (to the tolerances of
+/// core/tolerances.hpp) for every swept-sphere volume pair: any number of
 /// generating points, including the degenerate hulls of spheres (1 point), capsules (2),
 /// flat and repeated points. Allocation-free after construction; one instance per thread.
 
@@ -11,7 +12,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "reference/distance/epa.hpp"
+#include "core/epa.hpp"
+#include "reference/distance/gjk.hpp"
 #include "sca/distance.hpp"
 
 namespace sca::reference {
@@ -36,11 +38,12 @@ class ReferenceDistanceBackend final : public DistanceBackend {
     return {p_W_.data() + volumes_[v].first, static_cast<std::size_t>(volumes_[v].count)};
   }
 
+  std::size_t link_count_ = 0;
   std::vector<VolumeData> volumes_;
   std::vector<VolumePair> pairs_;
   std::vector<Eigen::Vector3d> p_L_;  ///< generating points of all volumes, in their link frames
   std::vector<Eigen::Vector3d> p_W_;  ///< the same in the world frame, per call (2)
-  EpaWorkspace epa_;
+  core::EpaWorkspace epa_;
 };
 
 }  // namespace sca::reference

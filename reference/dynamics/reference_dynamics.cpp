@@ -2,10 +2,13 @@
 // coordinates (Featherstone 2008; see reference_dynamics.hpp for the section map).
 #include "reference/dynamics/reference_dynamics.hpp"
 
+#include <algorithm>
+#include <cassert>
 #include <memory>
 #include <stdexcept>
 #include <string>
 
+#include "sca/kinematics.hpp"
 #include "src/registry.hpp"
 
 namespace sca::reference {
@@ -64,43 +67,33 @@ ReferenceDynamics::ReferenceDynamics(const Model& model)
     lambda_[joint.q_index] = dof_above_link_[joint.parent_link];
     dof_above_link_[joint.child_link] = joint.q_index;
   }
-  setConfiguration(Eigen::VectorXd::Zero(kinematics_.dof()));
+  computeLinkPoses(model, Eigen::VectorXd::Zero(kinematics_.dof()), X_WL_);
+  setConfiguration(Eigen::VectorXd::Zero(kinematics_.dof()), std::vector<Eigen::Isometry3d>(X_WL_));
 }
 
-void ReferenceDynamics::setConfiguration(const Eigen::Ref<const Eigen::VectorXd>& q) {
-  // Forward kinematics (2) in one depth-first pass, with the joints' motion subspaces in W.
-  X_WL_[0].setIdentity();
+void ReferenceDynamics::setConfiguration(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                         std::span<const Eigen::Isometry3d> X_WL) {
+  assert(q.size() == kinematics_.dof() && X_WL.size() == X_WL_.size() &&
+         "DynamicsBackend::setConfiguration: q.size() == dof, X_WL.size() == links");
+  (void)q;  // the poses (2) carry the configuration: forward kinematics ran once, in the caller
+  std::copy(X_WL.begin(), X_WL.end(), X_WL_.begin());
   I_body_[0] = worldInertia(kinematics_.links[0].inertia, X_WL_[0]);
   for (const Joint& joint : kinematics_.joints) {
-    const Eigen::Isometry3d& X_WP = X_WL_[joint.parent_link];
-    Eigen::Isometry3d& X_WL = X_WL_[joint.child_link];
-    // Joint frame J in W; the child frame L is J moved along / about axis_J.
-    const Eigen::Matrix3d R_WJ = X_WP.linear() * joint.X_PJ.linear();
-    const Eigen::Vector3d p_WJ = X_WP * joint.X_PJ.translation();
-    const Eigen::Vector3d axis_W = R_WJ * joint.axis_J;
+    const Eigen::Isometry3d& X_WLc = X_WL_[joint.child_link];
+    // The joint axis in W: the child frame L is the joint frame J moved along / about axis_J,
+    // which that motion leaves fixed, so axis_W = R_WL axis_J.
+    const Eigen::Vector3d axis_W = X_WLc.linear() * joint.axis_J;
     switch (joint.type) {
-      case JointType::kRevolute: {
-        const double q_j = q[joint.q_index];
-        X_WL.linear().noalias() = R_WJ * Eigen::AngleAxisd(q_j, joint.axis_J).toRotationMatrix();
-        X_WL.translation() = p_WJ;
-        // Revolute joint about the line through p_WJ along axis_W (Featherstone Ch. 4, joint models, in W):
-        // S = [a; p x a], the velocity of the body point at O being a x (O - p).
-        S_[joint.q_index] = {axis_W, p_WJ.cross(axis_W)};
+      case JointType::kRevolute:
+        // Revolute joint about the line through the joint origin p_WJ = p_WL along axis_W
+        // (Featherstone Ch. 4, joint models, in W): S = [a; p x a], the velocity of the body
+        // point at O being a x (O - p).
+        S_[joint.q_index] = {axis_W, X_WLc.translation().cross(axis_W)};
         break;
-      }
-      case JointType::kPrismatic: {
-        const double q_j = q[joint.q_index];
-        X_WL.linear() = R_WJ;
-        X_WL.translation() = p_WJ + q_j * axis_W;
-        S_[joint.q_index] = {Eigen::Vector3d::Zero(), axis_W};  // S = [0; a]
-        break;
-      }
-      case JointType::kFixed:
-        X_WL.linear() = R_WJ;
-        X_WL.translation() = p_WJ;
-        break;
+      case JointType::kPrismatic: S_[joint.q_index] = {Eigen::Vector3d::Zero(), axis_W}; break;  // S = [0; a]
+      case JointType::kFixed: break;
     }
-    I_body_[joint.child_link] = worldInertia(kinematics_.links[joint.child_link].inertia, X_WL);
+    I_body_[joint.child_link] = worldInertia(kinematics_.links[joint.child_link].inertia, X_WLc);
   }
   // Composite inertias I^c_i = I_i + sum of the children's I^c (§6.2, Table 6.2 first loop).
   // In absolute coordinates the sum needs no transform.

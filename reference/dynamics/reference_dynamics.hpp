@@ -77,7 +77,8 @@ class ReferenceDynamics final : public DynamicsBackend {
 
   std::string_view name() const override { return "reference"; }
   bool allocationFree() const override { return true; }
-  void setConfiguration(const Eigen::Ref<const Eigen::VectorXd>& q) override;
+  void setConfiguration(const Eigen::Ref<const Eigen::VectorXd>& q,
+                        std::span<const Eigen::Isometry3d> X_WL) override;
   void massMatrix(Eigen::Ref<Eigen::MatrixXd> M) override;
   void gravityTorques(Eigen::Ref<Eigen::VectorXd> g) override;
   void pointJacobian(LinkIndex link, const Eigen::Vector3d& p_L,
@@ -87,9 +88,6 @@ class ReferenceDynamics final : public DynamicsBackend {
   /// last setConfiguration: tau = M(q) qdd + C(q, qd) qd + g(q). Allocation-free.
   void inverseDynamics(const Eigen::Ref<const Eigen::VectorXd>& qd,
                        const Eigen::Ref<const Eigen::VectorXd>& qdd, Eigen::Ref<Eigen::VectorXd> tau);
-
-  /// Pose of every link in the world at the current configuration (same as computeLinkPoses).
-  std::span<const Eigen::Isometry3d> linkPoses() const { return X_WL_; }
 
  private:
   Kinematics kinematics_;  // a copy: the backend does not require the Model to outlive it

@@ -1,5 +1,6 @@
-// Loads a model through the installed headers and library, runs forward kinematics and lists
-// the registered backends. Prints "consumer ok <dof> <volumes>" on success.
+// Loads a model through the installed headers and library, runs forward kinematics, lists the
+// registered backends and runs the README's per-cycle example (CycleInput views). Prints
+// "consumer ok <dof> <volumes>" on success.
 #include <iostream>
 #include <vector>
 
@@ -7,6 +8,7 @@
 #include <sca/dynamics.hpp>
 #include <sca/kinematics.hpp>
 #include <sca/model_io.hpp>
+#include <sca/pipeline.hpp>
 
 int main(int argc, char** argv) {
   if (argc != 2) return 2;
@@ -15,6 +17,12 @@ int main(int argc, char** argv) {
   computeLinkPoses(model, Eigen::VectorXd::Zero(model.dof()), X_WL);
   for (const auto& b : sca::distanceBackends()) std::cout << "distance backend " << b.name << "\n";
   for (const auto& b : sca::dynamicsBackends()) std::cout << "dynamics backend " << b.name << "\n";
+  auto cycle = sca::makePipeline(model, {"optimized"});
+  sca::CycleOutput out = cycle->makeOutput();
+  const Eigen::VectorXd q = Eigen::VectorXd::Zero(model.dof()), qd = Eigen::VectorXd::Zero(model.dof());
+  const sca::CycleInput in{q, qd};
+  if (cycle->step(in, out) == sca::CycleMode::kBrakesEngaged && out.reason != sca::StopReason::kGeometricDistance)
+    return 3;
   std::cout << "consumer ok " << model.dof() << " " << model.volumes.size() << "\n";
   return 0;
 }

@@ -19,6 +19,10 @@ foreach(step
   endif()
 endforeach()
 message(STATUS "${out}")
+# The public interface only: internal headers are not installed.
+if(EXISTS ${prefix}/include/sca/cycle_frame.hpp)
+  message(FATAL_ERROR "internal header cycle_frame.hpp is installed")
+endif()
 if(NOT out MATCHES "consumer ok 9 13")
   message(FATAL_ERROR "unexpected consumer output: ${out}")
 endif()

@@ -9,7 +9,7 @@
 
 #include <Eigen/Core>
 
-#include "reference/distance/epa.hpp"
+#include "reference/distance/gjk.hpp"
 #include "support/geometry_truth.hpp"
 
 namespace sca::test {
@@ -44,7 +44,7 @@ inline std::vector<Eigen::Vector3d> pts(std::initializer_list<Eigen::Vector3d> l
 inline PairDistance queryBothWays(const std::vector<Eigen::Vector3d>& a, double r_a,
                                   const std::vector<Eigen::Vector3d>& b, double r_b, const std::string& what,
                                   bool points_unique = true) {
-  static reference::EpaWorkspace ws;
+  static core::EpaWorkspace ws;
   const PairDistance ab = reference::ssvDistance(a, r_a, b, r_b, ws);
   const PairDistance ba = reference::ssvDistance(b, r_b, a, r_a, ws);
   constexpr double kMirrorTol = 1e-12;  // same arithmetic on negated inputs: rounding only

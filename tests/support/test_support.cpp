@@ -1,9 +1,11 @@
 #include "support/test_support.hpp"
 
+
 #include <cmath>
 #include <cstdlib>
 #include <new>
 
+#include "sca/kinematics.hpp"
 #include "sca/model_io.hpp"
 
 namespace sca::test {
@@ -110,6 +112,12 @@ Eigen::VectorXd randomConfiguration(const Model& model, std::mt19937& rng) {
 
 namespace {
 thread_local std::int64_t g_allocations = 0;
+}
+
+void setConfiguration(DynamicsBackend& backend, const Model& model, const Eigen::VectorXd& q) {
+  std::vector<Eigen::Isometry3d> X_WL(model.kinematics.links.size());
+  computeLinkPoses(model, q, X_WL);
+  backend.setConfiguration(q, X_WL);
 }
 
 AllocationCounter::AllocationCounter() : start_(g_allocations) {}

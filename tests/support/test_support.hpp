@@ -9,7 +9,9 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "sca/dynamics.hpp"
 #include "sca/model.hpp"
+#include "sca/pipeline.hpp"
 
 namespace sca::test {
 
@@ -46,6 +48,17 @@ Inertia randomInertia(std::mt19937& rng);
 /// Uniform configuration within the joint limits (limits clamped to [-pi, pi] / [-1, 1] m when
 /// unlimited).
 Eigen::VectorXd randomConfiguration(const Model& model, std::mt19937& rng);
+
+/// backend.setConfiguration(q, X_WL) with X_WL = computeLinkPoses(model, q): forward kinematics
+/// once, as a cycle runs it (allocates the poses; not for allocation tests).
+void setConfiguration(DynamicsBackend& backend, const Model& model, const Eigen::VectorXd& q);
+
+/// The vectors a test owns for one cycle; converts to the views sca::CycleInput takes (the
+/// CycleState must outlive the step() it is passed to).
+struct CycleState {
+  Eigen::VectorXd q, qd, q_r;
+  operator CycleInput() const { return {q, qd, q_r}; }
+};
 
 /// Counts operator new calls on this thread while alive (global replacement in the test binary).
 class AllocationCounter {

@@ -1,11 +1,11 @@
 // Penetration depth of intersecting point hulls: EPA (van den Bergen 2001) with exact flat cases.
-#include "reference/distance/epa.hpp"
+#include "core/epa.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-namespace sca::reference {
+namespace sca::core {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -183,12 +183,13 @@ int orientationSign(std::span<const Eigen::Vector3d> a, double r_a, std::span<co
 }
 
 PenetrationResult penetrationDepth(std::span<const Eigen::Vector3d> a, std::span<const Eigen::Vector3d> b,
-                                   const GjkResult& gjk, EpaWorkspace& ws, double r_a, double r_b) {
+                                   const Eigen::Vector3d& p_a, const Eigen::Vector3d& p_b, EpaWorkspace& ws,
+                                   double r_a, double r_b) {
   PenetrationResult r;
   // Flat cases: the cores share a point (GJK's witnesses) and, by the dimension of D, lie in one
   // plane / line / point, so p = 0 and e is any normal of that subspace.
-  r.p_a = gjk.p_a;
-  r.p_b = gjk.p_b;
+  r.p_a = p_a;
+  r.p_b = p_b;
   r.converged = true;
   r.depth = 0.0;
   const double sign = orientationSign(a, r_a, b, r_b);
@@ -268,22 +269,12 @@ PenetrationResult penetrationDepth(std::span<const Eigen::Vector3d> a, std::span
   return r;
 }
 
-PairDistance ssvDistance(std::span<const Eigen::Vector3d> a, double r_a,
-                         std::span<const Eigen::Vector3d> b, double r_b, EpaWorkspace& workspace) {
-  PairDistance out;
-  const GjkResult g = gjkDistance(a, b);
-  const double v_norm = g.v.norm();
-  if (g.status != GjkStatus::kIntersecting && v_norm > kGjkIntersectTol) {
-    const Eigen::Vector3d v = g.v / v_norm;       // (4): unit direction from x'_a to x'_b
-    out.distance = g.distance - r_a - r_b;        // (3)
-    out.p_W_a = g.p_a + r_a * v;                  // (4)
-    out.p_W_b = g.p_b - r_b * v;                  // (5)
-    out.e_W = v;
-    out.status = g.status == GjkStatus::kSeparated ? DistanceStatus::kSeparated : DistanceStatus::kNotConverged;
-    return out;
-  }
+PairDistance penetratingSweptSpheres(std::span<const Eigen::Vector3d> a, double r_a,
+                                     std::span<const Eigen::Vector3d> b, double r_b, const Eigen::Vector3d& p_a,
+                                     const Eigen::Vector3d& p_b, EpaWorkspace& workspace) {
   // Cores intersect (d' = 0): signed distance -p - r_a - r_b; points moved along e as in (4), (5).
-  const PenetrationResult p = penetrationDepth(a, b, g, workspace, r_a, r_b);
+  const PenetrationResult p = penetrationDepth(a, b, p_a, p_b, workspace, r_a, r_b);
+  PairDistance out;
   out.distance = -p.depth - r_a - r_b;
   out.e_W = p.e;
   out.p_W_a = p.p_a + r_a * p.e;
@@ -292,4 +283,4 @@ PairDistance ssvDistance(std::span<const Eigen::Vector3d> a, double r_a,
   return out;
 }
 
-}  // namespace sca::reference
+}  // namespace sca::core

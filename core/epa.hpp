@@ -1,6 +1,9 @@
 #pragma once
 /// @file
-/// Penetration depth of two intersecting point hulls (the d' = 0 case of (3)), by the Expanding
+/// The penetration rules, defined once for every distance backend that handles swept-sphere
+/// cores itself (reference, optimized): the swept-sphere rule (3)-(5) that turns the cores'
+/// closest points into the volumes' signed distance and witness points, and the penetration
+/// depth of two intersecting point hulls (the d' = 0 case of (3)), by the Expanding
 /// Polytope Algorithm on the Minkowski difference D = B - A, with exact handling of the flat
 /// differences that swept-sphere cores produce.
 ///
@@ -30,19 +33,13 @@
 
 #include <Eigen/Core>
 
-#include "reference/distance/gjk.hpp"
+#include "core/simplex.hpp"
+#include "core/tolerances.hpp"
+#include "sca/distance.hpp"
 
-namespace sca::reference {
+namespace sca::core {
 
-/// D counts as flat when all its vertices lie within kFlatAbsTol + kFlatRelTol * (extent of D)
-/// of a plane (line, point). The depth error this introduces is at most that tolerance.
-inline constexpr double kFlatAbsTol = 1e-12;  ///< [m]
-inline constexpr double kFlatRelTol = 1e-9;
-/// EPA stops when the support value in the nearest face's normal exceeds the face's offset by
-/// less than kEpaAbsTol + kEpaRelTol * depth.
-inline constexpr double kEpaAbsTol = 1e-12;  ///< [m]
-inline constexpr double kEpaRelTol = 1e-10;
-inline constexpr int kEpaMaxIterations = 64;
+// Tolerances: kFlatAbsTol, kFlatRelTol, kEpaAbsTol, kEpaRelTol, kEpaMaxIterations (tolerances.hpp).
 inline constexpr int kEpaMaxVertices = 4 + kEpaMaxIterations;
 inline constexpr int kEpaMaxFaces = 2 * kEpaMaxVertices;  // Euler: F = 2V - 4 for a triangulated hull
 inline constexpr int kEpaMaxHorizon = 3 * kEpaMaxFaces;
@@ -83,18 +80,38 @@ struct PenetrationResult {
 /// identical (no antisymmetric choice exists then).
 int orientationSign(std::span<const Eigen::Vector3d> a, double r_a, std::span<const Eigen::Vector3d> b, double r_b);
 
-/// Penetration depth and direction of conv{a} and conv{b} when GJK found them intersecting.
-/// `gjk` supplies the witness points of the flat cases; the radii only break sign ties of e
-/// (orientationSign). Never throws, never returns NaN.
+/// Penetration depth and direction of conv{a} and conv{b} when the core query (GJK or a closed
+/// form) found them intersecting. p_a, p_b are that query's witness points (a common point of
+/// both cores up to kGjkIntersectTol), the answer of the flat cases; the radii only break sign
+/// ties of e (orientationSign). Never throws, never returns NaN.
 PenetrationResult penetrationDepth(std::span<const Eigen::Vector3d> a, std::span<const Eigen::Vector3d> b,
-                                   const GjkResult& gjk, EpaWorkspace& workspace, double r_a = 0.0,
-                                   double r_b = 0.0);
+                                   const Eigen::Vector3d& p_a, const Eigen::Vector3d& p_b, EpaWorkspace& workspace,
+                                   double r_a = 0.0, double r_b = 0.0);
 
-/// Signed distance of two swept-sphere volumes V(r_a; a) and V(r_b; b) (1): GJK on the cores,
-/// then d = d' - r_a - r_b (3) and witness points moved by the radii along v (4), (5); when the
-/// cores intersect, d = -p - r_a - r_b with the EPA depth p, and e its direction. The radii are
-/// applied after the core query, never inside its iterations.
-PairDistance ssvDistance(std::span<const Eigen::Vector3d> a, double r_a,
-                         std::span<const Eigen::Vector3d> b, double r_b, EpaWorkspace& workspace);
+/// The swept-sphere rule (3)-(5) for separated cores: from the cores' closest points x'_a, x'_b,
+/// v = x'_b - x'_a as the core query computed it (GJK's nearest point of B - A, or
+/// x'_b - x'_a of a closed form) and their distance d', the volumes' signed distance
+/// d = d' - r_a - r_b (3), the witness points moved by the radii along e = v/|v| (4), (5).
+/// Returns false, writing nothing, when the cores touch or intersect (|v| <= kGjkIntersectTol):
+/// the penetration stage answers then.
+inline bool separatedSweptSpheres(const Eigen::Vector3d& p_a, const Eigen::Vector3d& p_b, const Eigen::Vector3d& v,
+                                  double core_distance, bool converged, double r_a, double r_b,
+                                  PairDistance& out) {
+  const double v_norm = v.norm();
+  if (!(v_norm > kGjkIntersectTol)) return false;
+  const Eigen::Vector3d e = v / v_norm;  // (4): unit direction from x'_a to x'_b
+  out.distance = core_distance - r_a - r_b;  // (3)
+  out.p_W_a = p_a + r_a * e;                 // (4)
+  out.p_W_b = p_b - r_b * e;                 // (5)
+  out.e_W = e;
+  out.status = converged ? DistanceStatus::kSeparated : DistanceStatus::kNotConverged;
+  return true;
+}
 
-}  // namespace sca::reference
+/// The swept-sphere rule for intersecting cores (d' = 0): signed distance -p - r_a - r_b with the
+/// penetration depth p, witness points moved along e as in (4), (5).
+PairDistance penetratingSweptSpheres(std::span<const Eigen::Vector3d> a, double r_a,
+                                     std::span<const Eigen::Vector3d> b, double r_b, const Eigen::Vector3d& p_a,
+                                     const Eigen::Vector3d& p_b, EpaWorkspace& workspace);
+
+}  // namespace sca::core

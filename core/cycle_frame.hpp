@@ -5,6 +5,7 @@
 /// and brake outputs, the admittance (31) of the position-controlled joints and the commanded
 /// torques (32). An implementation computes tau_coll (29) in between; see
 /// reference/controller/README.md for the rules. Allocation-free after construction.
+/// Internal to the library (core/): not installed, not part of the public interface.
 
 #include <cstdint>
 #include <vector>
@@ -14,7 +15,7 @@
 #include "sca/model.hpp"
 #include "sca/pipeline.hpp"
 
-namespace sca {
+namespace sca::core {
 
 class CycleFrame {
  public:
@@ -27,7 +28,8 @@ class CycleFrame {
   CycleOutput makeOutput() const;
   /// Sizes (q, q_dot: dof; q_r: 0 or dof_position; out from makeOutput()), then finiteness.
   /// On failure the brakes are engaged (kSizeMismatch / kNonFiniteInput) and false returned.
-  /// On success out.tau_coll is zeroed and out.n_pairs is 0.
+  /// On success out.tau_coll is zeroed and out.n_pairs is 0. Debug builds check step()'s
+  /// precondition that the views of `in` do not alias a vector of `out`.
   bool beginCycle(const CycleInput& in, CycleOutput& out);
   /// Records g(q) when finite: the brake output of later failures.
   void rememberGravity(const Eigen::VectorXd& g);
@@ -55,4 +57,4 @@ class CycleFrame {
   bool brakes_latched_ = false;
 };
 
-}  // namespace sca
+}  // namespace sca::core

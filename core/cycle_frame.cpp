@@ -1,9 +1,11 @@
-#include "sca/cycle_frame.hpp"
+// The cycle frame shared by every pipeline: validation, brakes, admittance (31), tau_cmd (32).
+#include "core/cycle_frame.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 
-namespace sca {
+namespace sca::core {
 
 CycleFrame::CycleFrame(const Model& model)
     : params_(model.params),
@@ -40,7 +42,25 @@ bool CycleFrame::outputSized(const CycleOutput& out) const {
          out.contacts.size() >= n_p_;
 }
 
+#ifndef NDEBUG
+namespace {
+// True when the view and the vector share memory (step()'s precondition, pipeline.hpp).
+bool overlaps(const VectorView& view, const Eigen::VectorXd& v) {
+  if (view.size() == 0 || v.size() == 0) return false;
+  const double* a = view.data();
+  const double* b = v.data();
+  return a < b + v.size() && b < a + view.size();
+}
+bool aliases(const CycleInput& in, const CycleOutput& out) {
+  for (const VectorView* view : {&in.q, &in.qd, &in.q_r})
+    if (overlaps(*view, out.tau_coll) || overlaps(*view, out.tau_cmd) || overlaps(*view, out.q_d)) return true;
+  return false;
+}
+}  // namespace
+#endif
+
 bool CycleFrame::beginCycle(const CycleInput& in, CycleOutput& out) {
+  assert(!aliases(in, out) && "Pipeline::step: the views of CycleInput must not alias CycleOutput");
   const auto n_pc = static_cast<Eigen::Index>(position_dofs_.size());
   out.n_pairs = 0;
   // Sizes, then finiteness. Never throw, never a NaN out.
@@ -119,4 +139,4 @@ CycleMode CycleFrame::finishCycle(const CycleInput& in, const Eigen::MatrixXd& M
   return out.mode;
 }
 
-}  // namespace sca
+}  // namespace sca::core

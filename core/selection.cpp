@@ -1,4 +1,5 @@
-// Steps 4-5: the n_p closest pairs (III.A) and their contact points in both link frames (6)-(9).
+// Steps 4-5, shared by every implementation: the n_p closest pairs (III.A) and their contact
+// points in both link frames (6)-(9).
 #include <algorithm>
 
 #include "sca/distance.hpp"
@@ -40,6 +41,7 @@ std::size_t selectClosestPairs(const Model& model, std::span<const PairDistance>
     c.link_b = model.volumes[vp.b].link;
     const Eigen::Isometry3d X_LaW = X_WL[c.link_a].inverse(Eigen::Isometry);
     const Eigen::Isometry3d X_LbW = X_WL[c.link_b].inverse(Eigen::Isometry);
+    // Both points in both link frames; d_ij (13) is the same in either.
     c.p_La_a = X_LaW * c.world.p_W_a;  // (6)
     c.p_La_b = X_LaW * c.world.p_W_b;  // (7)
     c.p_Lb_a = X_LbW * c.world.p_W_a;  // (8)

@@ -1,4 +1,4 @@
-// Reference forward kinematics (2): one depth-first pass over the tree.
+// Forward kinematics (2), shared by every implementation: one depth-first pass over the tree.
 #include "sca/kinematics.hpp"
 
 namespace sca {

@@ -1,0 +1,79 @@
+#pragma once
+/// @file
+/// The per-pair evaluation of the torque half, defined once for every implementation: from a
+/// pair's distance d, its contact-point speeds along e (23) and its inverse reflected masses
+/// J M^-1 J^T (25), the reflected masses, the relative-mode mass, E_pair (33), d_ke (36), d_os
+/// (IV.G.2), the action of the reconstructed emergency logic (37), the force (15) / F_max (37.3)
+/// and the damping (28). An implementation computes the Jacobians, speeds and inverse masses its
+/// own way (dense or tree-sparse) and applies the returned scalar of (29) to its torques.
+/// Allocation-free, never throws, never writes a non-finite number.
+
+#include <algorithm>
+
+#include "core/formulas.hpp"
+#include "core/tolerances.hpp"
+#include "sca/distance.hpp"
+#include "sca/model.hpp"
+#include "sca/pipeline.hpp"
+
+namespace sca::core {
+
+/// The field of a pair (14), (15): the model's d_start, and the smaller of the two volumes'
+/// F_max (the weaker link's torque budget).
+inline FieldParameters pairField(const Model& model, VolumeIndex a, VolumeIndex b) {
+  return {model.params.d_start, std::min(model.volumes[a].F_max, model.volumes[b].F_max)};
+}
+
+/// An inverse reflected mass J M^-1 J^T (25) with the immovable-point rule: below
+/// kImmovableInverseMass the point counts as immovable (0, i.e. M_d = infinity), so that
+/// round-off in J does not show up as absurd masses.
+inline double movableInverseMass(double inv_mass) { return inv_mass > kImmovableInverseMass ? inv_mass : 0.0; }
+
+/// Whether the coupling J_i M^-1 J_j^T enters the relative-mode mass: only in the coupled variant
+/// (a deviation from (17), DESIGN.md) and only between two movable points.
+inline bool keepsCoupling(const AvoidanceParameters& p, double inv_mass_a, double inv_mass_b) {
+  return p.coupled_reflected_mass && inv_mass_a > 0.0 && inv_mass_b > 0.0;
+}
+
+/// Starts the report of pair `c` (volumes and distance, everything else zero). Returns false
+/// when the distance or the direction e (21) is not finite: a numerical failure of the cycle.
+inline bool beginPairReport(const ContactPair& c, PairReport& r) {
+  r = PairReport{};
+  r.volume_a = c.volume_a;
+  r.volume_b = c.volume_b;
+  r.distance = c.world.distance;
+  return std::isfinite(c.world.distance) && c.world.e_W.allFinite();
+}
+
+/// What a pair's contact points do, as the implementation computed it.
+struct PairMotion {
+  double d_dot_a = 0.0, d_dot_b = 0.0;  ///< e^T x_dot_i, e^T x_dot_j (23) [m/s]
+  double inv_mass_a = 0.0;   ///< movableInverseMass(J_i M^-1 J_i^T) (25) [1/kg]
+  double inv_mass_b = 0.0;   ///< same for x_j
+  double inv_mass_ab = 0.0;  ///< J_i M^-1 J_j^T where keepsCoupling(), else 0 [1/kg]
+};
+
+/// Fills r (after beginPairReport) from the pair's field and motion, so that the pair's
+/// closed loop in distance coordinates (16) has the field (15) and the damping ratio zeta_2: reflected masses (25),
+/// E_pair (33), d_ke (36), d_os, the action (37), the force (15) or F_max (37.3) and the
+/// relative-mode damping (28) with the local stiffness (27) at the actual distance (kept in the
+/// F_max case as well). Returns s, the pair's contribution to (29) with D* = c w w^T:
+///   [J_i; J_j]^T ([-F; F] - D* [d_dot_i; d_dot_j]) = (J_j - J_i)^T s,  s = F - c (d_dot_j - d_dot_i).
+double evaluatePair(const AvoidanceParameters& p, const FieldParameters& field, const PairMotion& motion,
+                    PairReport& r);
+
+/// The cycle-level outcome of the per-pair decisions: the first stop reason and whether any pair
+/// got F_max.
+struct PairOutcomes {
+  StopReason stop = StopReason::kNone;
+  bool any_max_force = false;
+
+  void numericalFailure() { stop = StopReason::kNumericalFailure; }
+  void record(PairAction action) {
+    if (action == PairAction::kBrakeGeometric && stop == StopReason::kNone) stop = StopReason::kGeometricDistance;
+    if (action == PairAction::kBrakeOvershoot && stop == StopReason::kNone) stop = StopReason::kOvershootDistance;
+    if (action == PairAction::kMaxForce) any_max_force = true;
+  }
+};
+
+}  // namespace sca::core

@@ -1,0 +1,44 @@
+#pragma once
+/// @file
+/// Every tolerance and threshold that both implementations must share, defined once: the
+/// reference and the optimized distance backends stop at the same accuracy and classify
+/// "intersecting" at the same |v|; both pipelines call the same points immovable and the same
+/// speeds "not moving". Changing one of these changes both implementations alike.
+
+namespace sca::core {
+
+// ---- GJK on the cores (3): the termination rule of both GJKs (van den Bergen 1999).
+/// A separated result's d' is within kGjkAbsTol + kGjkRelTol * d' of the exact d' (above it:
+/// |v| is an upper bound and the loop stops when |v| - lower_bound is below that).
+inline constexpr double kGjkRelTol = 1e-10;        ///< relative, of d'
+inline constexpr double kGjkAbsTol = 1e-12;        ///< [m], absolute floor of the gap test
+/// Hulls closer than this count as intersecting and go to the penetration stage (which then
+/// returns a depth ~ 0, so the signed distance stays continuous).
+inline constexpr double kGjkIntersectTol = 1e-12;  ///< [m]
+/// GJK on polytopes terminates in finitely many steps; real models need 1-8. The bound is only
+/// reached on numerical trouble, and the result is then a lower bound (safe side).
+inline constexpr int kGjkMaxIterations = 64;
+
+// ---- Penetration stage (epa.hpp).
+/// The Minkowski difference counts as flat when all its vertices lie within
+/// kFlatAbsTol + kFlatRelTol * (its extent) of a plane (line, point). The depth error this
+/// introduces is at most that tolerance.
+inline constexpr double kFlatAbsTol = 1e-12;  ///< [m]
+inline constexpr double kFlatRelTol = 1e-9;
+/// EPA stops when the support value in the nearest face's normal exceeds the face's offset by
+/// less than kEpaAbsTol + kEpaRelTol * depth.
+inline constexpr double kEpaAbsTol = 1e-12;  ///< [m]
+inline constexpr double kEpaRelTol = 1e-10;
+inline constexpr int kEpaMaxIterations = 64;
+
+// ---- Per-pair rules of the torque half (pair_rules.hpp).
+/// Inverse reflected mass J M^-1 J^T (25) below which a contact point counts as immovable
+/// [1/kg]: M_d > 1e12 kg, a point on, or within round-off of, the axis of the only joints that
+/// move it. Also the bound above which a relative-mode mass counts as infinite.
+inline constexpr double kImmovableInverseMass = 1e-12;
+/// Contact-point speeds within this of zero count as not moving [m/s]: the sign of a speed that
+/// is zero up to rounding (J q_dot ~ 1e-18 m/s) must not decide between the field and the
+/// brakes. 1e-9 m/s is a nanometre per second.
+inline constexpr double kApproachSpeedDeadband = 1e-9;
+
+}  // namespace sca::core

@@ -1,0 +1,41 @@
+# cmake -DNM=nm -DUSER="a.o|b.o" -DPROVIDER="c.o|d.o" -DUSER_NAME=... -DPROVIDER_NAME=... -P no_shared_objects.cmake
+cmake_minimum_required(VERSION 3.25)
+# Fails when an object file of USER needs a symbol that an object file of PROVIDER defines, i.e.
+# when linking USER would pull in PROVIDER's object code (layout_optimized_links_no_reference).
+string(REPLACE "|" ";" user_objects "${USER}")
+string(REPLACE "|" ";" provider_objects "${PROVIDER}")
+execute_process(COMMAND ${NM} --undefined-only --format=posix ${user_objects}
+                OUTPUT_VARIABLE undefined RESULT_VARIABLE rc_u)
+execute_process(COMMAND ${NM} --defined-only --extern-only --format=posix ${provider_objects}
+                OUTPUT_VARIABLE defined RESULT_VARIABLE rc_d)
+if(NOT rc_u EQUAL 0 OR NOT rc_d EQUAL 0)
+  message(FATAL_ERROR "nm failed (${rc_u}, ${rc_d})")
+endif()
+# symbolNames(OUT TEXT TYPES): the names of nm's posix lines "name type ..." whose type matches.
+function(symbolNames out text types)
+  set(names "")
+  string(REGEX MATCHALL "[^\n]+" lines "${text}")
+  foreach(line ${lines})
+    if(line MATCHES "^([^ ]+) [${types}]( |$)")
+      list(APPEND names "${CMAKE_MATCH_1}")
+    endif()
+  endforeach()
+  set(${out} "${names}" PARENT_SCOPE)
+endfunction()
+symbolNames(needed "${undefined}" "Uw")
+# Weak and inline definitions (W, V, u) are emitted wherever used: only strong ones count.
+symbolNames(provided "${defined}" "TDBR")
+list(REMOVE_DUPLICATES needed)
+set(shared "")
+foreach(symbol ${needed})
+  if(symbol IN_LIST provided)
+    list(APPEND shared "${symbol}")
+  endif()
+endforeach()
+list(LENGTH needed n_needed)
+list(LENGTH provided n_provided)
+if(shared)
+  list(JOIN shared "\n  " text)
+  message(FATAL_ERROR "${USER_NAME} needs symbols that ${PROVIDER_NAME} defines:\n  ${text}")
+endif()
+message(STATUS "${USER_NAME}: ${n_needed} undefined symbols, none defined by ${PROVIDER_NAME} (${n_provided} symbols)")
