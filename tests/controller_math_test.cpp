@@ -1,4 +1,5 @@
-// Unit tests of the torque half's pure math: (14), (15), (27), (28), (33)-(37).
+// Unit tests of the core's scalar formulas (core/formulas.hpp), the one definition both pipelines
+// use: (14), (15), (27), (28), (33)-(37).
 #include <cmath>
 #include <cstdio>
 #include <string>

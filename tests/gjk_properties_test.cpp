@@ -1,5 +1,6 @@
-// Property tests of the reference GJK + EPA on random swept-sphere volumes (1-8 generating
-// points, with repeated, collinear and coplanar point sets): (3)-(5) relations, optimality
+// Property tests of the reference GJK with the core's penetration stage and sub-algorithm
+// (core/epa, core/simplex) on random swept-sphere volumes (1-8 generating points, with repeated,
+// collinear and coplanar point sets): (3)-(5) relations, optimality
 // conditions of the witness points, mirror and translation invariance, the EPA depth as the
 // least separating translation, and the sub-algorithm on degenerate simplices.
 #include <cmath>

@@ -109,7 +109,7 @@ void OptimizedDistanceBackend::computeDistances(std::span<const Eigen::Isometry3
 
 namespace {
 const detail::DistanceRegistry::Registrar kRegistrar{
-    "optimized", "SoA points, AVX2 transform, closed-form sphere/capsule cores, lean GJK + EPA",
+    "optimized", "SoA points, AVX2 transform, closed-form sphere/capsule cores, lean GJK; core EPA when cores intersect",
     [](const Model& m) { return std::make_unique<OptimizedDistanceBackend>(m); }};
 }  // namespace
 
