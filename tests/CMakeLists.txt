@@ -37,9 +37,11 @@ function(sca_layout_probe name part source)
   sca_part_includes(${name} ${sees})
   target_link_libraries(${name} PRIVATE Eigen3::Eigen)
   add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target ${name})
-  set_tests_properties(${name} PROPERTIES LABELS layout)
+  # One build of the tree at a time: ctest -j must not run two of these probes at once.
+  set_tests_properties(${name} PROPERTIES LABELS layout RESOURCE_LOCK sca_build_tree)
 endfunction()
 sca_layout_probe(layout_optimized_may_include_core sca_optimized optimized_includes_core.cpp)
+sca_layout_probe(layout_dynamics_header_needs_no_distance sca_cli dynamics_header_alone.cpp)
 # Passes only on the compiler's "No such file" for that header: any other failure fails.
 function(sca_layout_forbidden name part source header)
   sca_layout_probe(${name} ${part} ${source})
