@@ -1,4 +1,5 @@
-// Unit tests of the torque half's pure math: (14), (15), (27), (28), (33)-(37).
+// Unit tests of the core's scalar formulas (core/formulas.hpp), the one definition both pipelines
+// use: (14), (15), (27), (28), (33)-(37).
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -10,9 +11,9 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
-#include "reference/controller/avoidance.hpp"
+#include "core/formulas.hpp"
 
-namespace sca::reference {
+namespace sca::core {
 namespace {
 
 const FieldParameters kField{0.15, 25.0};
@@ -235,4 +236,4 @@ TEST(ControllerMath, ReconstructedEmergencyLogicCases) {
 }
 
 }  // namespace
-}  // namespace sca::reference
+}  // namespace sca::core
