@@ -1,7 +1,12 @@
 #!/usr/bin/env bash
 # make bench: run the benchmark executables on the bundled Justin-like model, record the JSON
-# and a markdown table per executable under results/, and print the tables.
-#   usage: scripts/run-bench.sh [BUILD_DIR]   (env: REPS=10, MIN_TIME=0.2, FILTER=regex)
+# and a markdown table per executable under results/, and print the tables; then regenerate the
+# accuracy tables the READMEs quote (characterization, backend / distance / pipeline equivalence,
+# coupled reflected mass) from their tests, so that every README figure comes from results/.
+#   usage: scripts/run-bench.sh [BUILD_DIR]
+#   env: REPS=10, MIN_TIME=0.2, FILTER=regex (benchmarks); LONG=1 runs the equivalence tests'
+#        long variants (SCA_LONG_TESTS=1: 100,000 configurations per model, tens of minutes);
+#        TABLES=0 skips the accuracy tables.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build/release}
@@ -22,3 +27,26 @@ for exe in distance_bench dynamics_bench cycle_bench; do
   cat "results/$name.md"
   echo
 done
+
+[ "${TABLES:-1}" = 1 ] || exit 0
+long=${LONG:-0}
+tests="$build/tests"
+run_table() {  # test executable, extra environment: writes results/<table>.md via SCA_RESULTS_DIR
+  local exe=$1
+  shift
+  [ -x "$tests/$exe" ] || { echo "missing $tests/$exe" >&2; return 1; }
+  echo "== $* SCA_RESULTS_DIR=results $tests/$exe"
+  env "$@" SCA_RESULTS_DIR=results "$tests/$exe" > "results/.$exe.log" 2>&1 || {
+    tail -40 "results/.$exe.log" >&2
+    echo "$exe failed: the tables it wrote are not trustworthy" >&2
+    return 1
+  }
+  rm -f "results/.$exe.log"
+}
+# characterization.{json,md}: every backend against analytic truth (seconds).
+echo "== SCA_WRITE_RESULTS=1 $tests/characterization_test"
+SCA_WRITE_RESULTS=1 "$tests/characterization_test" > /dev/null
+run_table backend_equivalence_test SCA_LONG_TESTS=$long     # backend_equivalence.{json,md}
+run_table equivalence_distance_test SCA_LONG_TESTS=$long    # distance_equivalence.md
+run_table equivalence_pipeline_test SCA_LONG_TESTS=$long    # pipeline_equivalence.md
+run_table pipeline_justin_test                              # coupled_reflected_mass.md

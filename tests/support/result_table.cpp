@@ -1,0 +1,18 @@
+#include "support/result_table.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+namespace sca::test {
+
+void reportResult(const std::string& file, const std::string& markdown) {
+  std::printf("\n%s", markdown.c_str());
+  const char* dir = std::getenv("SCA_RESULTS_DIR");
+  if (dir == nullptr || *dir == '\0') return;
+  std::filesystem::create_directories(dir);
+  std::ofstream(std::filesystem::path(dir) / file) << markdown;
+}
+
+}  // namespace sca::test
