@@ -23,8 +23,7 @@
 
 namespace {
 
-void cycle(benchmark::State& state, const sca::PipelineOptions& options) {
-  const sca::bench::BenchContext& ctx = sca::bench::context();
+void cycle(benchmark::State& state, const sca::bench::BenchContext& ctx, const sca::PipelineOptions& options) {
   const sca::Model& model = ctx.model;
   std::unique_ptr<sca::Pipeline> pipeline;
   try {
@@ -59,7 +58,7 @@ void cycle(benchmark::State& state, const sca::PipelineOptions& options) {
 int main(int argc, char** argv) {
   sca::bench::initialize(&argc, argv);
   auto add = [](const std::string& name, const sca::PipelineOptions& options) {
-    benchmark::RegisterBenchmark(name.c_str(), cycle, options)->Unit(benchmark::kMicrosecond);
+    sca::bench::registerPerModel(name, cycle, options);
   };
   std::vector<std::string> distance_names;
   for (const auto& d : sca::distanceBackends()) distance_names.push_back(d.name);

@@ -12,8 +12,7 @@
 
 namespace {
 
-void distanceCycle(benchmark::State& state, const std::string& backend_name) {
-  const sca::bench::BenchContext& ctx = sca::bench::context();
+void distanceCycle(benchmark::State& state, const sca::bench::BenchContext& ctx, const std::string& backend_name) {
   const sca::Model& model = ctx.model;
   std::unique_ptr<sca::DistanceBackend> backend;
   try {
@@ -42,7 +41,7 @@ void distanceCycle(benchmark::State& state, const std::string& backend_name) {
 int main(int argc, char** argv) {
   sca::bench::initialize(&argc, argv);
   for (const auto& b : sca::distanceBackends()) {
-    benchmark::RegisterBenchmark(("Distance/" + b.name).c_str(), distanceCycle, b.name)->Unit(benchmark::kMicrosecond);
+    sca::bench::registerPerModel("Distance/" + b.name, distanceCycle, b.name);
   }
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -10,9 +10,9 @@
 
 namespace {
 
-std::unique_ptr<sca::DynamicsBackend> make(benchmark::State& state, const std::string& name) {
+std::unique_ptr<sca::DynamicsBackend> make(benchmark::State& state, const sca::Model& model, const std::string& name) {
   try {
-    return sca::makeDynamicsBackend(name, sca::bench::context().model);
+    return sca::makeDynamicsBackend(name, model);
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());
     return nullptr;
@@ -24,10 +24,9 @@ void setDofCounters(benchmark::State& state, double dof) {
   state.counters["configs/s"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
 }
 
-void massAndGravity(benchmark::State& state, const std::string& backend_name) {
-  const sca::bench::BenchContext& ctx = sca::bench::context();
+void massAndGravity(benchmark::State& state, const sca::bench::BenchContext& ctx, const std::string& backend_name) {
   const auto n = ctx.model.dof();
-  auto backend = make(state, backend_name);
+  auto backend = make(state, ctx.model, backend_name);
   if (!backend) return;
   Eigen::MatrixXd M(n, n);
   Eigen::VectorXd g(n);
@@ -43,11 +42,10 @@ void massAndGravity(benchmark::State& state, const std::string& backend_name) {
   setDofCounters(state, n);
 }
 
-void jacobians(benchmark::State& state, const std::string& backend_name) {
-  const sca::bench::BenchContext& ctx = sca::bench::context();
+void jacobians(benchmark::State& state, const sca::bench::BenchContext& ctx, const std::string& backend_name) {
   const auto n = ctx.model.dof();
   const auto links = static_cast<sca::LinkIndex>(ctx.model.kinematics.links.size());
-  auto backend = make(state, backend_name);
+  auto backend = make(state, ctx.model, backend_name);
   if (!backend) return;
   Eigen::Matrix3Xd J(3, n);
   const Eigen::Vector3d p_L(0.01, 0.02, 0.03);
@@ -70,9 +68,9 @@ void jacobians(benchmark::State& state, const std::string& backend_name) {
 int main(int argc, char** argv) {
   sca::bench::initialize(&argc, argv);
   for (const auto& b : sca::dynamicsBackends())
-    benchmark::RegisterBenchmark(("Dynamics/" + b.name).c_str(), massAndGravity, b.name)->Unit(benchmark::kMicrosecond);
+    sca::bench::registerPerModel("Dynamics/" + b.name, massAndGravity, b.name);
   for (const auto& b : sca::dynamicsBackends())
-    benchmark::RegisterBenchmark(("Jacobians/" + b.name).c_str(), jacobians, b.name)->Unit(benchmark::kMicrosecond);
+    sca::bench::registerPerModel("Jacobians/" + b.name, jacobians, b.name);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "sca/errors.hpp"
+#include "sca/exclusions.hpp"
 #include "io/loaders.hpp"
 
 namespace sca {
@@ -42,9 +43,15 @@ ModelSources locate(const std::filesystem::path& path) {
 
 }  // namespace
 
-Model loadModel(const std::filesystem::path& model_path) {
+Model loadModel(const std::filesystem::path& model_path, const LoadOptions& options) {
   Model model;
   model.sources = locate(model_path);
+  if (!options.srdf.empty()) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(options.srdf, ec))
+      throw ModelError(options.srdf.string() + ": no such SRDF file");
+    model.sources.srdf = options.srdf;
+  }
   detail::UrdfContents urdf = detail::readUrdf(model.sources.urdf);
   model.name = urdf.robot_name;
   model.kinematics = std::move(urdf.kinematics);
@@ -52,7 +59,12 @@ Model loadModel(const std::filesystem::path& model_path) {
   if (!model.sources.ssv.empty()) covered = detail::readSsv(model.sources.ssv, model);
   // Volumes from URDF geometry go after the SSV ones, link by link.
   detail::addUrdfVolumes(model.sources.urdf, urdf.collisions, covered, model);
-  if (!model.sources.srdf.empty()) detail::readSrdf(model.sources.srdf, model);
+  if (!model.sources.srdf.empty()) {
+    detail::readSrdf(model.sources.srdf, model);
+  } else {
+    // No SRDF: adjacent links are not checked (README.md, "Pairs that are not checked").
+    for (const auto& [a, b] : adjacentLinkPairs(model)) excludeLinkPair(model, a, b, "Adjacent");
+  }
   std::string origin = model.sources.urdf.string();
   if (!model.sources.ssv.empty()) origin += " + " + model.sources.ssv.filename().string();
   if (!model.sources.srdf.empty()) origin += " + " + model.sources.srdf.filename().string();

@@ -6,6 +6,7 @@
 #include <tinyxml2.h>
 
 #include "sca/errors.hpp"
+#include "sca/exclusions.hpp"
 #include "io/loaders.hpp"
 
 namespace sca::detail {
@@ -33,12 +34,7 @@ void readSrdf(const std::filesystem::path& file, Model& model) {
     const auto a = model.findLink(l1), b = model.findLink(l2);
     if (!a) throw ModelError(at(e) + "disable_collisions: unknown link '" + l1 + "' (not in the URDF)");
     if (!b) throw ModelError(at(e) + "disable_collisions: unknown link '" + l2 + "' (not in the URDF)");
-    for (VolumeIndex i = 0; i < static_cast<VolumeIndex>(model.volumes.size()); ++i) {
-      for (VolumeIndex j = 0; j < static_cast<VolumeIndex>(model.volumes.size()); ++j) {
-        if (i != j && model.volumes[i].link == *a && model.volumes[j].link == *b)
-          model.excluded_pairs.push_back({std::min(i, j), std::max(i, j), reason ? reason : "SRDF"});
-      }
-    }
+    if (*a != *b) excludeLinkPair(model, *a, *b, reason ? reason : "SRDF");
   }
 
   for (auto* e = robot->FirstChildElement("group_state"); e; e = e->NextSiblingElement("group_state")) {

@@ -4,7 +4,9 @@
 usage: bench_table.py RESULT.json [--command "..."] [--flags "..."] > RESULT.md
 
 One row per benchmark: median time per iteration, median ns/pair where present, coefficient of
-variation, and the ratio to the family's reference (Family/reference) from the same run.
+variation, and the ratio to the family's reference (Family/reference) from the same run. Rows
+named .../model=NAME (one per bundled model, bench/support/bench_common.hpp) are grouped by model
+and compared with Family/reference/model=NAME.
 """
 import argparse
 import json
@@ -44,15 +46,27 @@ def main():
         scale = {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}[b.get("time_unit", "ns")]
         return b[key] * scale
 
+    def model_of(name):
+        parts = [p for p in name.split("/") if p.startswith("model=")]
+        return parts[0] if parts else ""
+
+    models = []
+    for name in rows:
+        if model_of(name) not in models:
+            models.append(model_of(name))
+    ordered = [n for m in models for n in rows if model_of(n) == m]
+
     out = []
     out.append("| benchmark | median wall µs/iter | median CPU µs/iter | median ns/pair (CPU) | CV (wall) | ratio to reference (CPU) |")
     out.append("|---|---:|---:|---:|---:|---:|")
-    for name, aggs in rows.items():
+    for name in ordered:
+        aggs = rows[name]
         med = aggs.get("median")
         if med is None:
             continue
         family = name.split("/")[0]
-        ref = rows.get(family + "/reference", {}).get("median")
+        model = model_of(name)
+        ref = rows.get(family + "/reference" + ("/" + model if model else ""), {}).get("median")
         t = per_iter_us(med)
         t_cpu = per_iter_us(med, "cpu_time")
         ratio = "%.2f×" % (t_cpu / per_iter_us(ref, "cpu_time")) if ref is not None else "–"
@@ -61,8 +75,8 @@ def main():
         cv_text = "%.1f%%" % (100.0 * cv["real_time"]) if cv is not None else "–"
         out.append("| %s | %.2f | %.2f | %s | %s | %s |" % (name, t, t_cpu, ns_pair, cv_text, ratio))
     out.append("")
-    out.append("Ratio: CPU time over that of Family/reference (the part of the name before the first '/') in the")
-    out.append("same run; > 1 means slower. CPU time is the process's own time per")
+    out.append("Ratio: CPU time over that of Family/reference (the part of the name before the first '/') on the")
+    out.append("same model in the same run; > 1 means slower. CPU time is the process's own time per")
     out.append("iteration (robust on this shared machine); wall time includes waiting for a core. CV: coefficient of")
     out.append("variation of wall time over the repetitions.")
     out.append("")
@@ -78,8 +92,9 @@ def main():
                     break
     except OSError:
         pass
-    out.append("CPU: %s. Model: %s, %s checked pairs, %s configurations. Recorded %s." % (
-        cpu, ctx.get("sca_model", "?"), ctx.get("sca_checked_pairs", "?"), ctx.get("sca_configurations", "?"),
+    out.append("CPU: %s. Models: %s; checked pairs: %s; %s configurations each. Recorded %s." % (
+        cpu, ctx.get("sca_models", ctx.get("sca_model", "?")), ctx.get("sca_checked_pairs", "?"),
+        ctx.get("sca_configurations", "?"),
         ctx.get("date", "?")))
     if args.command:
         out.append("")

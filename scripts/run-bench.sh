@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# make bench: run the benchmark executables on the bundled Justin-like model, record the JSON
+# make bench: run the benchmark executables on every bundled model (models/models.txt, one row per
+# benchmark and model), record the JSON
 # and a markdown table per executable under results/, and print the tables.
 #   usage: scripts/run-bench.sh [BUILD_DIR]   (env: REPS=10, MIN_TIME=0.2, FILTER=regex)
 set -euo pipefail

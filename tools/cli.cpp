@@ -1,5 +1,7 @@
 #include "tools/cli.hpp"
 
+#include "sca/model_io.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -76,6 +78,16 @@ void printHelp(const Command& command, std::ostream& out) {
     out << "  " << left << std::string(left.size() < 26 ? 26 - left.size() : 1, ' ') << o.help << "\n";
   }
   out << "  --help                    this text\n";
+}
+
+std::vector<OptionSpec> modelOptions() {
+  return {{"srdf", "FILE", "read this SRDF instead of <model>.srdf beside the URDF (e.g. from sca exclusions)"}};
+}
+
+Model loadModelArg(const ParsedArgs& args) {
+  LoadOptions options;
+  if (const auto srdf = args.value("srdf")) options.srdf = *srdf;
+  return loadModel(args.positional.at(0), options);
 }
 
 std::vector<OptionSpec> configurationOptions() {

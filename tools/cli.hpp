@@ -66,6 +66,11 @@ Eigen::VectorXd selectConfiguration(const Model& model, const ParsedArgs& args);
 /// Parse "v1,v2,..." into a vector of the expected size (UsageError naming `what` otherwise).
 Eigen::VectorXd parseVector(const std::string& text, std::int32_t expected_size, const std::string& what);
 
+/// Options shared by every command that reads a model (--srdf FILE).
+std::vector<OptionSpec> modelOptions();
+/// The model named by the first positional argument, read with the model options.
+Model loadModelArg(const ParsedArgs& args);
+
 /// Minimal streaming JSON writer: commas and quoting handled; non-finite numbers become null.
 class JsonWriter {
  public:

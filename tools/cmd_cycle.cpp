@@ -11,7 +11,7 @@ namespace sca::cli {
 namespace {
 
 int runCycle(const ParsedArgs& args, std::ostream& out) {
-  Model model = loadModel(args.positional[0]);
+  Model model = loadModelArg(args);
   if (args.has("coupled")) model.params.coupled_reflected_mass = true;
   PipelineOptions options;
   if (auto v = args.value("implementation")) options.implementation = *v;
@@ -82,6 +82,7 @@ int runCycle(const ParsedArgs& args, std::ostream& out) {
 
 std::vector<OptionSpec> cycleOptions() {
   auto o = configurationOptions();
+  for (auto& m : modelOptions()) o.push_back(m);
   o.push_back({"qd", "V1,V2,...", "joint velocities in q order (default 0)"});
   o.push_back({"distance-backend", "NAME", "distance backend (default reference)"});
   o.push_back({"dynamics-backend", "NAME", "dynamics backend (default reference)"});

@@ -13,7 +13,7 @@ namespace sca::cli {
 namespace {
 
 int runDistance(const ParsedArgs& args, std::ostream& out) {
-  const Model model = loadModel(args.positional[0]);
+  const Model model = loadModelArg(args);
   const Eigen::VectorXd q = selectConfiguration(model, args);
   const std::string backend_name = args.value("backend").value_or("reference");
   // An unknown name throws std::invalid_argument: main reports it as a usage error (status 2).
@@ -60,6 +60,7 @@ int runDistance(const ParsedArgs& args, std::ostream& out) {
 
 std::vector<OptionSpec> distanceOptions() {
   auto o = configurationOptions();
+  for (auto& m : modelOptions()) o.push_back(m);
   o.push_back({"backend", "NAME", "distance backend (default reference; see below)"});
   o.push_back({"all", "", "every checked pair instead of the n_p closest"});
   o.push_back({"json", "", "machine-readable output"});

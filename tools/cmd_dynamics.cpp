@@ -13,7 +13,7 @@ namespace sca::cli {
 namespace {
 
 int runDynamics(const ParsedArgs& args, std::ostream& out) {
-  const Model model = loadModel(args.positional[0]);
+  const Model model = loadModelArg(args);
   const Eigen::VectorXd q = selectConfiguration(model, args);
   const std::string backend_name = args.value("backend").value_or("reference");
   // An unknown name throws std::invalid_argument: main reports it as a usage error (status 2).
@@ -54,6 +54,7 @@ int runDynamics(const ParsedArgs& args, std::ostream& out) {
 
 std::vector<OptionSpec> dynamicsOptions() {
   auto o = configurationOptions();
+  for (auto& m : modelOptions()) o.push_back(m);
   o.push_back({"backend", "NAME", "dynamics backend: reference (default), simbody"});
   o.push_back({"json", "", "machine-readable output"});
   return o;

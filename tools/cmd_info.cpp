@@ -1,7 +1,9 @@
 // sca info MODEL [--json]: what a model holds.
 #include <iomanip>
 #include <map>
+#include <set>
 
+#include "sca/exclusions.hpp"
 #include "sca/model_io.hpp"
 #include "tools/cli.hpp"
 
@@ -9,9 +11,16 @@ namespace sca::cli {
 namespace {
 
 int runInfo(const ParsedArgs& args, std::ostream& out) {
-  const Model model = loadModel(args.positional[0]);
+  const Model model = loadModelArg(args);
   std::map<std::string, int> by_reason;
   for (const auto& e : model.excluded_pairs) ++by_reason[e.reason];
+  // Checked volume pairs on adjacent links: only possible with an SRDF that does not list them.
+  std::set<std::pair<LinkIndex, LinkIndex>> adjacent;
+  for (const auto& lp : adjacentLinkPairs(model)) adjacent.insert(lp);
+  std::size_t adjacent_checked = 0;
+  for (const VolumePair& p : model.checked_pairs)
+    adjacent_checked += adjacent.count(std::minmax(model.volumes[p.a].link, model.volumes[p.b].link));
+  const std::string exclusions_from = model.sources.srdf.empty() ? "adjacency (no SRDF)" : "SRDF";
   if (args.has("json")) {
     JsonWriter j(out);
     j.beginObject();
@@ -32,7 +41,7 @@ int runInfo(const ParsedArgs& args, std::ostream& out) {
     j.key("excluded_pairs").beginObject().field("total", model.excluded_pairs.size());
     j.key("by_reason").beginObject();
     for (const auto& [reason, n] : by_reason) j.field(reason, n);
-    j.endObject().endObject();
+    j.endObject().field("from", exclusions_from).field("adjacent_checked", adjacent_checked).endObject();
     j.field("mass_kg", model.totalMass());
     j.key("configurations").beginArray();
     for (const auto& c : model.configurations) j.value(c.name);
@@ -50,6 +59,9 @@ int runInfo(const ParsedArgs& args, std::ostream& out) {
   out << "volumes      " << model.volumes.size() << " with " << model.pointCount() << " generating points\n";
   out << "pairs        " << model.checked_pairs.size() << " checked, " << model.excluded_pairs.size() << " excluded\n";
   for (const auto& [reason, n] : by_reason) out << "               " << std::setw(5) << n << "  " << reason << "\n";
+  out << "exclusions   from " << exclusions_from;
+  if (adjacent_checked > 0) out << "; " << adjacent_checked << " checked pairs are on adjacent links (the SRDF does not list them)";
+  out << "\n";
   out << "configs     ";
   for (const auto& c : model.configurations) out << " " << c.name;
   out << "\njoints (q order):\n";
@@ -65,11 +77,16 @@ const Registrar kInfo{Command{
     "info",
     "what a model holds: DoF by control mode, joints in q order, volumes, pairs, mass",
     {"MODEL"},
-    {{"json", "", "machine-readable output"}},
+    [] {
+      auto o = modelOptions();
+      o.insert(o.begin(), {"json", "", "machine-readable output"});
+      return o;
+    }(),
     "MODEL is a model directory (holding <name>.urdf, optionally <name>.srdf and <name>.ssv.yaml)\n"
     "or a .urdf file whose siblings are found the same way.\n"
+    "Without an SRDF, volume pairs of adjacent links are not checked (reason Adjacent; see sca exclusions).\n"
     "JSON keys: name, dof, dof_torque, dof_position, joints, links, volumes, points, checked_pairs,\n"
-    "excluded_pairs {total, by_reason}, mass_kg, configurations, files.",
+    "excluded_pairs {total, by_reason, from, adjacent_checked}, mass_kg, configurations, files.",
     runInfo}};
 
 }  // namespace

@@ -2,25 +2,41 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
-#include <memory>
 
 #include "sca/model_io.hpp"
 #include "sca/workload.hpp"
 
 namespace sca::bench {
 namespace {
-std::unique_ptr<BenchContext> g_context;
+
+std::vector<BenchContext> g_contexts;
+
+/// The directories listed in models/models.txt ('#' comments, one name a line).
+std::vector<std::string> bundledModelPaths() {
+  const std::filesystem::path models = std::filesystem::path(SCA_SOURCE_DIR) / "models";
+  std::ifstream in(models / "models.txt");
+  std::vector<std::string> paths;
+  for (std::string line; std::getline(in, line);) {
+    line = line.substr(0, line.find('#'));
+    const auto first = line.find_first_not_of(" \t\r"), last = line.find_last_not_of(" \t\r");
+    if (first != std::string::npos) paths.push_back((models / line.substr(first, last - first + 1)).string());
+  }
+  return paths;
 }
 
-const BenchContext& initialize(int* argc, char** argv) {
-  std::string model_path = std::string(SCA_SOURCE_DIR) + "/models/justin";
+}  // namespace
+
+const std::vector<BenchContext>& initialize(int* argc, char** argv) {
+  std::vector<std::string> model_paths;
   std::size_t count = 64;
   int out = 1;
   for (int i = 1; i < *argc; ++i) {
     const char* a = argv[i];
     if (std::strncmp(a, "--sca_model=", 12) == 0) {
-      model_path = a + 12;
+      model_paths.push_back(a + 12);
     } else if (std::strncmp(a, "--sca_configs=", 14) == 0) {
       count = std::strtoul(a + 14, nullptr, 10);
       if (count == 0) {
@@ -32,25 +48,38 @@ const BenchContext& initialize(int* argc, char** argv) {
     }
   }
   *argc = out;
-  try {
-    g_context = std::make_unique<BenchContext>();
-    g_context->model = loadModel(model_path);
-    g_context->model_path = model_path;
-    WorkloadOptions options;
-    options.count = count;
-    g_context->configurations = standardWorkload(g_context->model, options);
-  } catch (const std::exception& e) {
-    std::cerr << argv[0] << ": " << e.what() << "\n";
+  if (model_paths.empty()) model_paths = bundledModelPaths();
+  if (model_paths.empty()) {
+    std::cerr << argv[0] << ": no models (models/models.txt is empty or missing; give --sca_model=PATH)\n";
     std::exit(2);
   }
-  benchmark::AddCustomContext("sca_model", g_context->model.name + " (" + model_path + ")");
-  benchmark::AddCustomContext("sca_checked_pairs", std::to_string(g_context->model.checked_pairs.size()));
+  std::string names, pairs;
+  for (const std::string& path : model_paths) {
+    try {
+      BenchContext ctx;
+      ctx.model = loadModel(path);
+      ctx.model_path = path;
+      const std::filesystem::path p(path);
+      ctx.label = (std::filesystem::is_directory(p) ? p.filename() : p.stem()).string();  // unique, unlike robot names
+      WorkloadOptions options;
+      options.count = count;
+      ctx.configurations = standardWorkload(ctx.model, options);
+      names += (names.empty() ? "" : ", ") + ctx.label + " (" + path + ")";
+      pairs += (pairs.empty() ? "" : ", ") + ctx.label + " " + std::to_string(ctx.model.checked_pairs.size());
+      g_contexts.push_back(std::move(ctx));
+    } catch (const std::exception& e) {
+      std::cerr << argv[0] << ": " << e.what() << "\n";
+      std::exit(2);
+    }
+  }
+  benchmark::AddCustomContext("sca_models", names);
+  benchmark::AddCustomContext("sca_checked_pairs", pairs);
   benchmark::AddCustomContext("sca_configurations", std::to_string(count));
   benchmark::Initialize(argc, argv);
-  return *g_context;
+  return g_contexts;
 }
 
-const BenchContext& context() { return *g_context; }
+const std::vector<BenchContext>& contexts() { return g_contexts; }
 
 void setPairCounters(benchmark::State& state, double pairs) {
   using benchmark::Counter;

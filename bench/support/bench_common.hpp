@@ -1,10 +1,13 @@
 #pragma once
-// Shared by the benchmark executables: the model under test and the standard workload.
+// Shared by the benchmark executables: the models under test and the standard workload.
 //
-// Every executable takes --sca_model=PATH (default: the bundled models/justin) and
-// --sca_configs=N (default 64) before Google Benchmark's own flags.
+// Every executable runs each benchmark once per model, named `<benchmark>/model=<name>`: by
+// default every model listed in models/models.txt (the bundled robots), or the one given with
+// --sca_model=PATH. --sca_configs=N (default 64) sets the workload size. Both flags go before
+// Google Benchmark's own.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -18,12 +21,23 @@ struct BenchContext {
   Model model;
   std::vector<Eigen::VectorXd> configurations;  ///< standardWorkload(model)
   std::string model_path;
+  std::string label;  ///< the `model=` part of the benchmark names
 };
 
-/// Parses and removes the --sca_* flags, loads the model and the workload, then hands the
+/// Parses and removes the --sca_* flags, loads the models and their workloads, then hands the
 /// remaining arguments to benchmark::Initialize. Exits with status 2 on a bad flag or model.
-const BenchContext& initialize(int* argc, char** argv);
-const BenchContext& context();
+const std::vector<BenchContext>& initialize(int* argc, char** argv);
+const std::vector<BenchContext>& contexts();
+
+/// Registers `name + "/model=" + label` for every model: fn(state, context, args...).
+template <class Fn, class... Args>
+void registerPerModel(const std::string& name, Fn fn, Args... args) {
+  for (const BenchContext& ctx : contexts()) {
+    benchmark::RegisterBenchmark((name + "/model=" + ctx.label).c_str(),
+                                 [fn, &ctx, args...](benchmark::State& state) { fn(state, ctx, args...); })
+        ->Unit(benchmark::kMicrosecond);
+  }
+}
 
 /// Counters for a benchmark that does `pairs` pair queries per iteration.
 void setPairCounters(benchmark::State& state, double pairs);

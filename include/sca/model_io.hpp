@@ -10,12 +10,20 @@
 
 namespace sca {
 
+struct LoadOptions {
+  /// The SRDF to read instead of the one beside the URDF (empty: <stem>.srdf if it exists).
+  std::filesystem::path srdf;
+};
+
 /// Load a model from a directory holding <name>.urdf and optionally <name>.srdf and
 /// <name>.ssv.yaml, or from a path to a .urdf file whose siblings are found the same way
 /// (<stem>.srdf, <stem>.ssv.yaml). Links without an SSV entry get volumes from their URDF
 /// collision geometry (README.md, "Model format").
+/// Excluded pairs: with an SRDF, exactly its disable_collisions (plus volumes on the same link);
+/// without one, the pairs of adjacent links (adjacentLinkPairs in exclusions.hpp, reason
+/// "Adjacent"), as MuJoCo excludes parent and child bodies.
 /// @throws ModelError naming the file, the element or line, and the problem.
-Model loadModel(const std::filesystem::path& model_path);
+Model loadModel(const std::filesystem::path& model_path, const LoadOptions& options = {});
 
 /// Validate a hand-built model and fill its derived fields: checks the tree invariants of
 /// Kinematics, finite numbers, unit axes, positive radii; computes checked_pairs from

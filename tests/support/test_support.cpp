@@ -2,11 +2,23 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <new>
 
 #include "sca/model_io.hpp"
 
 namespace sca::test {
+
+std::vector<std::string> bundledModels() {
+  std::ifstream in(modelsDir() / "models.txt");
+  std::vector<std::string> names;
+  for (std::string line; std::getline(in, line);) {
+    line = line.substr(0, line.find('#'));
+    const auto first = line.find_first_not_of(" \t\r"), last = line.find_last_not_of(" \t\r");
+    if (first != std::string::npos) names.push_back(line.substr(first, last - first + 1));
+  }
+  return names;
+}
 
 std::filesystem::path scratchDir(const std::string& name) {
   const auto dir = std::filesystem::path(SCA_BINARY_DIR) / "test_scratch" / name;

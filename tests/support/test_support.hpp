@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -15,6 +16,8 @@ namespace sca::test {
 
 /// The repository's models/ directory.
 inline std::filesystem::path modelsDir() { return std::filesystem::path(SCA_SOURCE_DIR) / "models"; }
+/// The bundled robot models listed in models/models.txt, in file order (directory names).
+std::vector<std::string> bundledModels();
 /// A scratch directory for one test (created, emptied).
 std::filesystem::path scratchDir(const std::string& name);
 

@@ -1,0 +1,91 @@
+#pragma once
+/// @file
+/// Pairs that must not be checked. Two things live here:
+///  - the adjacency rule that loadModel applies when a model has no SRDF (adjacentLinkPairs), and
+///  - the generator behind `sca exclusions` (computeExclusions, exclusionsSrdf), which computes
+///    SRDF `disable_collisions` the way MoveIt's Setup Assistant computes its collision matrix:
+///    Adjacent, Default (in contact at q = 0), Always (in contact in nearly every sample) and,
+///    only on request, Never (in contact in no sample).
+///
+/// Exclusions are per link pair, as in an SRDF: excluding links A and B excludes every volume
+/// pair between them. Distances come from the "reference" distance backend.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "sca/model.hpp"
+
+namespace sca {
+
+/// Why a link pair is not checked. The names are MoveIt's SRDF reasons.
+enum class ExclusionReason : std::uint8_t {
+  kAdjacent,  ///< "Adjacent": one rigid body, or bodies joined by one joint (see adjacentLinkPairs)
+  kDefault,   ///< "Default": in contact at the zero configuration
+  kAlways,    ///< "Always": in contact in at least ExclusionOptions::always_fraction of the samples
+  kNever,     ///< "Never": in contact in none of the samples (only with include_never)
+};
+std::string_view toString(ExclusionReason reason);
+
+/// Link pairs (a < b, ascending) whose volume pairs are excluded for adjacency, both links
+/// carrying volumes:
+///  1. links joined by a chain of fixed joints form one rigid body; two links of one body are
+///     adjacent (their distance never changes);
+///  2. two bodies joined by a movable joint (parent and child) are adjacent;
+///  3. a body without volumes joins its neighbours: all bodies next to it are adjacent to each
+///     other, repeated until nothing changes (MoveIt's rule for geometry-less links, e.g. the
+///     intermediate link of a two-axis wrist).
+std::vector<std::pair<LinkIndex, LinkIndex>> adjacentLinkPairs(const Model& model);
+
+/// Append an ExcludedPair with `reason` for every volume pair between links a and b (a != b);
+/// finalizeModel then recomputes checked_pairs. Used for SRDF entries and the adjacency default.
+void excludeLinkPair(Model& model, LinkIndex a, LinkIndex b, const std::string& reason);
+
+struct ExclusionOptions {
+  std::size_t samples = 10'000;  ///< uniform configurations within the joint limits (MoveIt's default density)
+  std::uint64_t seed = 1;        ///< seed of the portable generator of uniformConfiguration
+  /// A volume pair is in contact when its signed distance d (3) <= contact_margin [m].
+  /// Negative (the default) means the model's d_geom: the distance at which the controller
+  /// engages the brakes (IV.G.3), so a pair left checked is not braking at rest at q = 0.
+  double contact_margin = -1.0;
+  /// Always: in contact in at least this share of the samples (MoveIt's min_collision_fraction).
+  double always_fraction = 0.95;
+  bool include_never = false;  ///< Never: off by default; a reactive controller would rather check a pair too many
+  /// Called after every sample with (done, total); may be empty. Not called from other threads.
+  std::function<void(std::size_t done, std::size_t total)> progress;
+};
+
+struct LinkPairExclusion {
+  LinkIndex link_a = kNoIndex, link_b = kNoIndex;  ///< link_a < link_b
+  ExclusionReason reason = ExclusionReason::kAdjacent;
+  double contact_fraction = 0.0;  ///< share of the samples in contact, whatever the reason
+};
+
+struct ExclusionResult {
+  std::vector<LinkPairExclusion> disabled;  ///< ascending (link_a, link_b)
+  /// The candidates left checked, ascending, with their contact fraction (reason unused).
+  std::vector<LinkPairExclusion> checked;
+  std::size_t link_pairs = 0;  ///< link pairs with volumes on both links: disabled + checked
+  std::size_t samples = 0;
+  std::uint64_t seed = 0;
+  double contact_margin = 0.0;  ///< the margin used [m]
+  double always_fraction = 0.0;
+  std::size_t count(ExclusionReason reason) const;
+};
+
+/// MoveIt's Setup Assistant procedure on sca's volumes, each pair reason taken once in this
+/// order: Adjacent, Default (q = 0), Always, Never. Ignores the model's own excluded pairs
+/// (other than volumes on the same link). Deterministic for a given seed.
+/// @throws std::invalid_argument for always_fraction outside (0, 1].
+ExclusionResult computeExclusions(const Model& model, const ExclusionOptions& options = {});
+
+/// An SRDF document (MoveIt's format) holding one <disable_collisions> per excluded link pair
+/// and, when the model has named configurations, a group "sca_all" of every movable joint with
+/// one <group_state> per configuration, so that loadModel reads the same model back.
+std::string exclusionsSrdf(const Model& model, const ExclusionResult& result);
+
+}  // namespace sca
