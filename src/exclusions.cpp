@@ -108,7 +108,7 @@ ExclusionResult computeExclusions(const Model& model, const ExclusionOptions& op
   pair_to_link_pair.reserve(all.checked_pairs.size());
   for (const VolumePair& p : all.checked_pairs) {
     const LinkIndex a = all.volumes[p.a].link, b = all.volumes[p.b].link;
-    const auto key = std::minmax(a, b);
+    const std::pair<LinkIndex, LinkIndex> key(std::min(a, b), std::max(a, b));
     const auto [it, inserted] = link_pair_index.emplace(key, link_pairs.size());
     if (inserted) link_pairs.push_back(key);
     pair_to_link_pair.push_back(it->second);

@@ -1,0 +1,322 @@
+// Pairs that must not be checked: the adjacency rule (fixed chains, geometry-less links), the
+// default exclusion without an SRDF, and computeExclusions' reasons on a URDF whose contact
+// fractions are known in closed form; determinism by seed, the SRDF round trip, and no brake at
+// q = 0 on every bundled model with its generated exclusions.
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <string>
+#include <tuple>
+
+#include <gtest/gtest.h>
+
+#include "sca/errors.hpp"
+#include "sca/exclusions.hpp"
+#include "sca/model_io.hpp"
+#include "sca/pipeline.hpp"
+#include "support/test_support.hpp"
+
+namespace sca {
+namespace {
+
+namespace fs = std::filesystem;
+using Eigen::Vector3d;
+
+Eigen::Isometry3d at(double x, double y, double z) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Vector3d(x, y, z);
+  return X;
+}
+
+std::set<std::pair<std::string, std::string>> names(const Model& m, const std::vector<std::pair<LinkIndex, LinkIndex>>& pairs) {
+  std::set<std::pair<std::string, std::string>> out;
+  for (const auto& [a, b] : pairs) out.emplace(m.kinematics.links[a].name, m.kinematics.links[b].name);
+  return out;
+}
+
+TEST(AdjacentLinkPairs, FixedChainsAreOneBodyAndGeometryLessLinksJoinTheirNeighbours) {
+  test::ModelBuilder b("chain");
+  const Vector3d p0 = Vector3d::Zero();
+  const LinkIndex base = b.addLink("base", 0, JointType::kFixed, at(0, 0, 0));      // one body with the world
+  const LinkIndex l1 = b.addLink("l1", base, JointType::kRevolute, at(0, 0, 0.1));
+  const LinkIndex l1a = b.addLink("l1a", l1, JointType::kFixed, at(0, 0, 0.1));     // one body with l1
+  const LinkIndex l2 = b.addLink("l2", l1a, JointType::kRevolute, at(0, 0, 0.1));
+  const LinkIndex w = b.addLink("w", l2, JointType::kRevolute, at(0, 0, 0.1));      // no volume
+  const LinkIndex l3 = b.addLink("l3", w, JointType::kRevolute, at(0, 0, 0));
+  const LinkIndex l4 = b.addLink("l4", l3, JointType::kRevolute, at(0, 0, 0.1));
+  const LinkIndex s = b.addLink("s", base, JointType::kRevolute, at(1, 0, 0));
+  for (const LinkIndex l : {base, l1, l1a, l2, l3, l4, s}) b.addVolume("v" + std::to_string(l), l, 0.01, {p0});
+  const Model m = b.finish();
+  const std::set<std::pair<std::string, std::string>> expected = {
+      {"base", "l1"}, {"base", "l1a"}, {"l1", "l1a"}, {"l1", "l2"}, {"l1a", "l2"},
+      {"l2", "l3"},   // through the geometry-less w
+      {"l3", "l4"},   {"base", "s"}};
+  EXPECT_EQ(names(m, adjacentLinkPairs(m)), expected);
+}
+
+TEST(AdjacentLinkPairs, AGeometryLessRootConnectsItsChildren) {
+  // MoveIt's rule: the world has no volume, so its children are adjacent to each other.
+  test::ModelBuilder b("star");
+  for (const char* name : {"a", "c"}) {
+    const LinkIndex l = b.addLink(name, 0, JointType::kRevolute, at(0, 0, 0));
+    b.addVolume(name, l, 0.01, {Vector3d::Zero()});
+  }
+  const Model m = b.finish();
+  EXPECT_EQ(names(m, adjacentLinkPairs(m)), (std::set<std::pair<std::string, std::string>>{{"a", "c"}}));
+}
+
+// Five links on a base with a small, remote sphere (so that the base connects nothing):
+//   a: revolute about x, capsule along x from x = 0.3 to 12 (r 0.1): the same set at every angle;
+//   b: prismatic along x in [0, 10], sphere r 0.1 at its origin: d(a, b) = 0.1 - q, so a-b is in
+//      contact (d <= d_geom = 0.005) for q >= 0.095: a share 1 - 0.095/10 = 0.9905 -> Always; at
+//      q = 0, d = 0.1 -> not Default;
+//   c, d: revolute about z at (0, 2, 0) and (1, 2, 0), spheres r 0.1 at +0.5 / -0.5 in x: the
+//      spheres coincide at q = 0 -> Default;
+//   f: revolute about y at (5, 0, 0), sphere r 0.1 at z = 0.5: d(a, f) = 0.5 |cos q| - 0.2, in
+//      contact for |cos q| <= 0.41: a share 1 - (2/pi) acos(0.41) = 0.269 -> checked;
+//   a-c, a-d: never within 1.5 m -> Never with include_never only.
+const char* const kUrdf = R"(<?xml version="1.0"?>
+<robot name="reasons">
+  <link name="base"><collision><origin xyz="0 -5 0"/><geometry><sphere radius="0.01"/></geometry></collision></link>
+  <joint name="ja" type="revolute"><parent link="base"/><child link="a"/><axis xyz="1 0 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="1" velocity="1"/></joint>
+  <link name="a">
+    <inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
+    <collision><origin xyz="6.15 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.1" length="11.7"/></geometry></collision>
+  </link>
+  <joint name="jb" type="prismatic"><parent link="base"/><child link="b"/><axis xyz="1 0 0"/>
+    <limit lower="0" upper="10" effort="1" velocity="1"/></joint>
+  <link name="b">
+    <inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
+    <collision><geometry><sphere radius="0.1"/></geometry></collision>
+  </link>
+  <joint name="jc" type="revolute"><parent link="base"/><child link="c"/><origin xyz="0 2 0"/><axis xyz="0 0 1"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="1" velocity="1"/></joint>
+  <link name="c">
+    <inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
+    <collision><origin xyz="0.5 0 0"/><geometry><sphere radius="0.1"/></geometry></collision>
+  </link>
+  <joint name="jd" type="revolute"><parent link="base"/><child link="d"/><origin xyz="1 2 0"/><axis xyz="0 0 1"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="1" velocity="1"/></joint>
+  <link name="d">
+    <inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
+    <collision><origin xyz="-0.5 0 0"/><geometry><sphere radius="0.1"/></geometry></collision>
+  </link>
+  <joint name="jf" type="revolute"><parent link="base"/><child link="f"/><origin xyz="5 0 0"/><axis xyz="0 1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="1" velocity="1"/></joint>
+  <link name="f">
+    <inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
+    <collision><origin xyz="0 0 0.5"/><geometry><sphere radius="0.1"/></geometry></collision>
+  </link>
+</robot>
+)";
+
+class Reasons : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = test::scratchDir(::testing::UnitTest::GetInstance()->current_test_info()->name()) / "reasons";
+    fs::create_directories(dir_);
+    std::ofstream(dir_ / "reasons.urdf") << kUrdf;
+    model_ = loadModel(dir_);
+  }
+  LinkIndex link(const std::string& name) const { return *model_.findLink(name); }
+  /// The entry of links (x, y) in `list`, or nullptr.
+  const LinkPairExclusion* find(const std::vector<LinkPairExclusion>& list, const std::string& x, const std::string& y) const {
+    const LinkIndex a = std::min(link(x), link(y)), b = std::max(link(x), link(y));
+    for (const auto& e : list)
+      if (e.link_a == a && e.link_b == b) return &e;
+    return nullptr;
+  }
+  fs::path dir_;
+  Model model_;
+};
+
+TEST_F(Reasons, WithoutSrdfAdjacentPairsAreExcluded) {
+  // base is adjacent to each of its five children; nothing else.
+  EXPECT_TRUE(model_.sources.srdf.empty());
+  ASSERT_EQ(model_.volumes.size(), 6u);
+  ASSERT_EQ(model_.excluded_pairs.size(), 5u);
+  for (const auto& e : model_.excluded_pairs) {
+    EXPECT_EQ(e.reason, "Adjacent");
+    EXPECT_TRUE(model_.volumes[e.a].link == link("base") || model_.volumes[e.b].link == link("base"));
+  }
+  EXPECT_EQ(model_.checked_pairs.size(), 10u);
+}
+
+TEST_F(Reasons, AnSrdfReplacesTheDefault) {
+  std::ofstream(dir_ / "mine.srdf") << R"(<robot name="reasons"><disable_collisions link1="c" link2="d" reason="User"/></robot>)";
+  const Model m = loadModel(dir_, {dir_ / "mine.srdf"});
+  ASSERT_EQ(m.excluded_pairs.size(), 1u);
+  EXPECT_EQ(m.excluded_pairs[0].reason, "User");
+  EXPECT_EQ(m.checked_pairs.size(), 14u);
+  EXPECT_EQ(m.sources.srdf, dir_ / "mine.srdf");
+  // The same file beside the URDF is found without the option.
+  fs::copy_file(dir_ / "mine.srdf", dir_ / "reasons.srdf");
+  EXPECT_EQ(loadModel(dir_).excluded_pairs.size(), 1u);
+}
+
+TEST_F(Reasons, AMissingSrdfFileIsAModelErrorNamingIt) {
+  try {
+    loadModel(dir_, {dir_ / "nosuch.srdf"});
+    FAIL() << "no error";
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("nosuch.srdf"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(Reasons, EachPairGetsTheReasonItsGeometryImplies) {
+  ExclusionOptions options;
+  options.samples = 2000;
+  const ExclusionResult r = computeExclusions(model_, options);
+  EXPECT_EQ(r.link_pairs, 15u);
+  EXPECT_DOUBLE_EQ(r.contact_margin, model_.params.d_geom);
+  EXPECT_EQ(r.count(ExclusionReason::kAdjacent), 5u);
+  for (const char* child : {"a", "b", "c", "d", "f"}) {
+    const auto* e = find(r.disabled, "base", child);
+    ASSERT_NE(e, nullptr) << child;
+    EXPECT_EQ(e->reason, ExclusionReason::kAdjacent);
+  }
+  const auto* ab = find(r.disabled, "a", "b");
+  ASSERT_NE(ab, nullptr);
+  EXPECT_EQ(ab->reason, ExclusionReason::kAlways);
+  // Binomial, n = 2000, p = 0.9905: sigma = 2.2e-3; 5 sigma.
+  EXPECT_NEAR(ab->contact_fraction, 1.0 - 0.095 / 10.0, 0.011);
+  const auto* cd = find(r.disabled, "c", "d");
+  ASSERT_NE(cd, nullptr);
+  EXPECT_EQ(cd->reason, ExclusionReason::kDefault);
+  EXPECT_EQ(r.disabled.size(), 7u);
+  // a-f: sometimes in contact, left checked; p = 0.269, sigma = 9.9e-3; 4 sigma.
+  const auto* af = find(r.checked, "a", "f");
+  ASSERT_NE(af, nullptr);
+  EXPECT_NEAR(af->contact_fraction, 1.0 - 2.0 / M_PI * std::acos(0.41), 0.04);
+  const auto* ac = find(r.checked, "a", "c");
+  ASSERT_NE(ac, nullptr);
+  EXPECT_EQ(ac->contact_fraction, 0.0);
+  EXPECT_EQ(r.checked.size(), 8u);
+}
+
+TEST_F(Reasons, NeverOnlyOnRequest) {
+  ExclusionOptions options;
+  options.samples = 500;
+  options.include_never = true;
+  const ExclusionResult r = computeExclusions(model_, options);
+  for (const auto& [x, y] : std::vector<std::pair<const char*, const char*>>{{"a", "c"}, {"a", "d"}}) {
+    const auto* e = find(r.disabled, x, y);
+    ASSERT_NE(e, nullptr) << x << "-" << y;
+    EXPECT_EQ(e->reason, ExclusionReason::kNever);
+  }
+  EXPECT_EQ(find(r.disabled, "a", "f"), nullptr);  // sometimes in contact: checked
+  EXPECT_EQ(find(r.disabled, "a", "b")->reason, ExclusionReason::kAlways);
+  for (const auto& e : r.checked) EXPECT_GT(e.contact_fraction, 0.0);
+}
+
+TEST_F(Reasons, TheMarginDecidesWhatContactIs) {
+  // At q = 0, d(a, b) = 0.1 m: in contact with a margin of 0.15 m, so Default comes first.
+  ExclusionOptions options;
+  options.samples = 200;
+  options.contact_margin = 0.15;
+  const ExclusionResult r = computeExclusions(model_, options);
+  EXPECT_EQ(find(r.disabled, "a", "b")->reason, ExclusionReason::kDefault);
+  EXPECT_DOUBLE_EQ(r.contact_margin, 0.15);
+  options.always_fraction = 1.5;
+  EXPECT_THROW(computeExclusions(model_, options), std::invalid_argument);
+}
+
+TEST_F(Reasons, TheSameSeedGivesTheSameResult) {
+  ExclusionOptions options;
+  options.samples = 300;
+  options.seed = 7;
+  std::size_t calls = 0;
+  options.progress = [&](std::size_t done, std::size_t total) {
+    ++calls;
+    EXPECT_EQ(done, calls);
+    EXPECT_EQ(total, 300u);
+  };
+  const ExclusionResult r1 = computeExclusions(model_, options);
+  EXPECT_EQ(calls, 300u);
+  options.progress = nullptr;
+  const ExclusionResult r2 = computeExclusions(model_, options);
+  EXPECT_EQ(exclusionsSrdf(model_, r1), exclusionsSrdf(model_, r2));
+  ASSERT_EQ(r1.checked.size(), r2.checked.size());
+  for (std::size_t i = 0; i < r1.checked.size(); ++i) EXPECT_EQ(r1.checked[i].contact_fraction, r2.checked[i].contact_fraction);
+  options.seed = 8;
+  const ExclusionResult r3 = computeExclusions(model_, options);
+  EXPECT_NE(find(r1.checked, "a", "f")->contact_fraction, find(r3.checked, "a", "f")->contact_fraction);
+}
+
+std::set<std::tuple<std::string, std::string, std::string>> excludedLinkPairs(const Model& m) {
+  std::set<std::tuple<std::string, std::string, std::string>> out;
+  for (const auto& e : m.excluded_pairs) {
+    const auto [a, b] = std::minmax(m.volumes[e.a].link, m.volumes[e.b].link);
+    out.emplace(m.kinematics.links[a].name, m.kinematics.links[b].name, e.reason);
+  }
+  return out;
+}
+
+TEST(ExclusionsSrdf, LoadModelReadsTheSameExclusionsAndConfigurationsBack) {
+  const Model panda = loadModel(test::modelsDir() / "panda");
+  ExclusionOptions options;
+  options.samples = 200;
+  const ExclusionResult r = computeExclusions(panda, options);
+  const fs::path file = test::scratchDir("exclusions_round_trip") / "panda.srdf";
+  std::ofstream(file) << exclusionsSrdf(panda, r);
+  const Model back = loadModel(test::modelsDir() / "panda", {file});
+  std::set<std::tuple<std::string, std::string, std::string>> expected;
+  for (const auto& e : r.disabled)
+    expected.emplace(panda.kinematics.links[e.link_a].name, panda.kinematics.links[e.link_b].name, std::string(toString(e.reason)));
+  for (const auto& e : panda.excluded_pairs)  // volumes on the same link stay excluded
+    if (e.reason == "same link") expected.emplace(panda.kinematics.links[panda.volumes[e.a].link].name, panda.kinematics.links[panda.volumes[e.a].link].name, e.reason);
+  EXPECT_EQ(excludedLinkPairs(back), expected);
+  ASSERT_EQ(back.configurations.size(), panda.configurations.size());
+  for (std::size_t i = 0; i < panda.configurations.size(); ++i) {
+    EXPECT_EQ(back.configurations[i].name, panda.configurations[i].name);
+    EXPECT_EQ(back.configurations[i].q, panda.configurations[i].q);
+  }
+  // Every volume pair of a link pair left checked is checked.
+  std::size_t checked_volume_pairs = 0;
+  for (const auto& p : back.checked_pairs) {
+    const auto [a, b] = std::minmax(back.volumes[p.a].link, back.volumes[p.b].link);
+    bool found = false;
+    for (const auto& c : r.checked) found |= c.link_a == a && c.link_b == b;
+    EXPECT_TRUE(found) << back.volumes[p.a].name << " " << back.volumes[p.b].name;
+    ++checked_volume_pairs;
+  }
+  EXPECT_GE(checked_volume_pairs, r.checked.size());
+}
+
+class BundledModel : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(BundledModel, NoBrakeAtTheZeroConfigurationWithTheGeneratedExclusions) {
+  const fs::path dir = test::modelsDir() / GetParam();
+  const Model own = loadModel(dir);
+  ExclusionOptions options;
+  options.samples = 100;
+  const fs::path file = test::scratchDir("exclusions_" + GetParam()) / "generated.srdf";
+  std::ofstream(file) << exclusionsSrdf(own, computeExclusions(own, options));
+  const Model model = loadModel(dir, {file});
+  for (const std::string implementation : {"reference", "optimized"}) {
+    PipelineOptions po;
+    po.implementation = implementation;
+    auto pipeline = makePipeline(model, po);
+    CycleOutput out = pipeline->makeOutput();
+    const CycleInput in{Eigen::VectorXd::Zero(model.dof()), Eigen::VectorXd::Zero(model.dof()), {}};
+    EXPECT_NE(pipeline->step(in, out), CycleMode::kBrakesEngaged) << implementation;
+    EXPECT_EQ(out.reason, StopReason::kNone) << implementation << ": " << toString(out.reason);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, BundledModel, ::testing::ValuesIn(test::bundledModels()));
+
+TEST(BundledModels, TheListNamesEveryModelDirectory) {
+  const auto listed = test::bundledModels();
+  ASSERT_FALSE(listed.empty());
+  for (const auto& name : listed) EXPECT_TRUE(fs::is_directory(test::modelsDir() / name)) << name;
+  for (const auto& entry : fs::directory_iterator(test::modelsDir())) {
+    if (!entry.is_directory()) continue;
+    EXPECT_NE(std::find(listed.begin(), listed.end(), entry.path().filename().string()), listed.end())
+        << entry.path().filename() << " is not in models/models.txt";
+  }
+}
+
+}  // namespace
+}  // namespace sca
