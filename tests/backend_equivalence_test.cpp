@@ -1,5 +1,5 @@
-// Every FCL / libccd backend against "reference" on seeded configurations of the three real
-// models (models/justin, models/baxter, models/panda) and of a hand-built two-arm model with a
+// Every FCL / libccd backend against "reference" on seeded configurations of every bundled
+// model (models/models.txt) and of a hand-built two-arm model with a
 // flat triangle and point clouds: per checked pair the distance error, split by the reference's
 // status into separated / penetrating cores; over-estimates (candidate - reference > kOverestimate,
 // the unsafe direction for collision avoidance) counted and asserted zero; under-estimates (safe
@@ -304,7 +304,7 @@ TEST_P(RealModel, EveryBackendMatchesReference) {
   const Model model = loadModel(dir);
   compareAll(GetParam(), model, configurations(model, configurationCount(800)));
 }
-INSTANTIATE_TEST_SUITE_P(Models, RealModel, ::testing::Values("justin", "baxter", "panda"));
+INSTANTIATE_TEST_SUITE_P(Models, RealModel, ::testing::ValuesIn(test::bundledModels()));  // models/models.txt
 
 }  // namespace
 }  // namespace sca

@@ -1,5 +1,5 @@
 // Equivalence of the "optimized" distance backend with the "reference" one on seeded random
-// configurations of the Justin-like model, Baxter and Panda: the same n_p set from
+// configurations of every bundled model (models/models.txt): the same n_p set from
 // selectClosestPairs, and distances, witness points, directions and statuses within the stated
 // tolerances. Short by default; SCA_LONG_TESTS=1 runs >= 100,000 configurations per model.
 // Worst errors per pair type are printed at the end (the numbers quoted in the tolerance table).
@@ -167,7 +167,7 @@ TEST_P(DistanceEquivalence, MatchesReferenceOnSeededConfigurations) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Models, DistanceEquivalence, ::testing::Values("justin", "baxter", "panda"));
+INSTANTIATE_TEST_SUITE_P(Models, DistanceEquivalence, ::testing::ValuesIn(test::bundledModels()));  // models/models.txt
 
 }  // namespace
 }  // namespace sca

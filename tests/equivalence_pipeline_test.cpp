@@ -318,5 +318,35 @@ TEST(PipelineEquivalenceAllocation, OptimizedStepDoesNotAllocate) {
   EXPECT_GT(modes[static_cast<std::size_t>(CycleMode::kBrakesEngaged)], 0);
 }
 
+// Every bundled robot (models/models.txt): the optimized pipeline against the reference, both on
+// the reference distance backend, 200 workload configurations each, same checks and tolerances.
+// The distance backends are compared apart (equivalence_distance_test): where the closest points
+// are not unique (Baxter's parallel gripper fingers) two correct backends return different
+// contact points, and with them different d_dot and reflected masses (measured at workload
+// configuration 6: finger-tip witness points 9 mm apart at equal distance, d_dot 7e-3 relative).
+class BundledModelPipeline : public ::testing::TestWithParam<std::string> {};
+TEST_P(BundledModelPipeline, SameOutputsOnTheStandardWorkload) {
+  const Model model = loadModel(test::modelsDir() / GetParam());
+  PipelineOptions opt_options;
+  opt_options.implementation = "optimized";
+  opt_options.distance_backend = "reference";
+  const auto reference = makePipeline(model);
+  const auto optimized = makePipeline(model, opt_options);
+  CycleOutput out_r = reference->makeOutput(), out_o = optimized->makeOutput();
+  std::mt19937 rng(250);
+  std::normal_distribution<double> speed(0.0, 0.3);
+  int failures = 0;
+  const std::vector<Eigen::VectorXd> qs = standardWorkload(model, {200, 0.5, 2011});
+  for (std::size_t k = 0; k < qs.size() && failures < 20; ++k) {
+    const CycleInput in{qs[k], Eigen::VectorXd::NullaryExpr(model.dof(), [&] { return speed(rng); }), {}};
+    reference->reset();
+    optimized->reset();
+    reference->step(in, out_r);
+    optimized->step(in, out_o);
+    failures += compare(out_r, out_o, GetParam(), GetParam() + " config " + std::to_string(k));
+  }
+}
+INSTANTIATE_TEST_SUITE_P(Models, BundledModelPipeline, ::testing::ValuesIn(test::bundledModels()));
+
 }  // namespace
 }  // namespace sca
