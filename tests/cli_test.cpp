@@ -3,6 +3,7 @@
 #include <array>
 #include <vector>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <sys/wait.h>
 
@@ -124,6 +125,67 @@ TEST(Cli, CycleOnArmsCrossedGivesFiniteTorquesWithActivePairs) {
   EXPECT_EQ(r.out.find("null"), std::string::npos) << "a non-finite number was printed";
   const CliRun bad = run("cycle " + model("justin") + " --qd 1,2");
   EXPECT_EQ(bad.status, 2) << bad.out;
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Cli, ExclusionsWritesAnSrdfThatStopsTheBrakeAtZero) {
+  const auto dir = sca::test::scratchDir("cli_exclusions");
+  const std::string file = (dir / "panda.srdf").string();
+  // Panda's own SRDF (MoveIt's, computed for other geometry and a default state of mid-range
+  // joint values) leaves pairs checked that touch at q = 0: the cycle brakes there.
+  EXPECT_NE(run("cycle " + model("panda") + " --json").out.find("\"mode\":\"brakes_engaged\""), std::string::npos);
+  const CliRun r = run("exclusions " + model("panda") + " --samples 50 --seed 3 --out " + file);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(r.out.rfind("wrote " + file + ": ", 0), 0u) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;  // no progress bar off a terminal
+  const CliRun cycle = run("cycle " + model("panda") + " --srdf " + file + " --json");
+  ASSERT_EQ(cycle.status, 0) << cycle.out;
+  EXPECT_NE(cycle.out.find("\"mode\":\"normal\""), std::string::npos) << cycle.out.substr(0, 300);
+  const CliRun info = run("info " + model("panda") + " --srdf " + file + " --json");
+  EXPECT_NE(info.out.find("\"from\":\"SRDF\""), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("\"Default\":"), std::string::npos) << info.out;
+  EXPECT_NE(run("help").out.find("exclusions"), std::string::npos);
+  EXPECT_EQ(run("exclusions --help").status, 0);
+}
+
+TEST(Cli, ExclusionsToStdoutIsTheSameForTheSameSeed) {
+  const CliRun a = run("exclusions " + model("panda") + " --samples 40 --seed 9");
+  const CliRun b = run("exclusions " + model("panda") + " --samples 40 --seed 9");
+  ASSERT_EQ(a.status, 0) << a.out;
+  EXPECT_EQ(a.out.rfind("<?xml", 0), 0u) << a.out.substr(0, 200);
+  EXPECT_EQ(a.out, b.out);
+  EXPECT_NE(a.out.find("reason=\"Adjacent\""), std::string::npos);
+  EXPECT_EQ(a.out.find("reason=\"Never\""), std::string::npos);  // only with --never
+  EXPECT_NE(run("exclusions " + model("panda") + " --samples 40 --never").out.find("reason=\"Never\""), std::string::npos);
+}
+
+TEST(Cli, ExclusionsBadArgumentsAndFiles) {
+  for (const std::string args : {"--samples x", "--samples -3", "--seed 1.5", "--margin -1", "--margin x", "--samples"}) {
+    const CliRun r = run("exclusions " + model("panda") + " " + args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << args << "\n" << r.out;
+  }
+  const CliRun missing = run("info " + model("panda") + " --srdf /nonexistent/x.srdf");
+  EXPECT_EQ(missing.status, 1) << missing.out;
+  EXPECT_NE(missing.out.find("/nonexistent/x.srdf"), std::string::npos) << missing.out;
+  const CliRun unwritable = run("exclusions " + model("panda") + " --samples 1 --out /nonexistent/dir/x.srdf");
+  EXPECT_EQ(unwritable.status, 1) << unwritable.out;
+}
+
+TEST(Cli, InfoSaysWhereTheExclusionsComeFrom) {
+  const auto dir = sca::test::scratchDir("cli_no_srdf") / "panda";
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(sca::test::modelsDir() / "panda" / "panda.urdf", dir / "panda.urdf");
+  const CliRun r = run("info " + dir.string() + " --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("\"from\":\"adjacency (no SRDF)\""), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"by_reason\":{\"Adjacent\":19,\"same link\":2}"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"checked_pairs\":57"), std::string::npos) << r.out;
+  const CliRun own = run("info " + model("panda") + " --json");
+  EXPECT_NE(own.out.find("\"from\":\"SRDF\",\"adjacent_checked\":0"), std::string::npos) << own.out;
 }
 
 }  // namespace
