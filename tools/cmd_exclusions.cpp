@@ -31,9 +31,12 @@ class ProgressBar {
                  kWidth - filled, "", done, total);
     std::fflush(stderr);
   }
-  ~ProgressBar() {
+  /// Ends the bar's line (before anything else is printed).
+  void finish() {
     if (drawn_) std::fputc('\n', stderr);
+    drawn_ = false;
   }
+  ~ProgressBar() { finish(); }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -70,6 +73,7 @@ int runExclusions(const ParsedArgs& args, std::ostream& out) {
   ProgressBar bar;
   options.progress = [&bar](std::size_t done, std::size_t total) { bar.update(done, total); };
   const ExclusionResult result = computeExclusions(model, options);
+  bar.finish();
   const std::string srdf = exclusionsSrdf(model, result);
   const auto file = args.value("out");
   if (!file) {
