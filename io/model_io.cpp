@@ -59,12 +59,12 @@ Model loadModel(const std::filesystem::path& model_path, const LoadOptions& opti
   if (!model.sources.ssv.empty()) covered = detail::readSsv(model.sources.ssv, model);
   // Volumes from URDF geometry go after the SSV ones, link by link.
   detail::addUrdfVolumes(model.sources.urdf, urdf.collisions, covered, model);
-  if (!model.sources.srdf.empty()) {
-    detail::readSrdf(model.sources.srdf, model);
-  } else {
-    // No SRDF: adjacent links are not checked (README.md, "Pairs that are not checked").
-    for (const auto& [a, b] : adjacentLinkPairs(model)) excludeLinkPair(model, a, b, "Adjacent");
-  }
+  // Adjacent links are not checked (README.md, "Pairs that are not checked"): with an SRDF, its
+  // pairs (their reasons first) and MoveIt's parent-child adjacency; without one, adjacency of
+  // rigid bodies.
+  if (!model.sources.srdf.empty()) detail::readSrdf(model.sources.srdf, model);
+  const Adjacency rule = model.sources.srdf.empty() ? Adjacency::kRigidBodies : Adjacency::kLinks;
+  for (const auto& [a, b] : adjacentLinkPairs(model, rule)) excludeLinkPair(model, a, b, "Adjacent");
   std::string origin = model.sources.urdf.string();
   if (!model.sources.ssv.empty()) origin += " + " + model.sources.ssv.filename().string();
   if (!model.sources.srdf.empty()) origin += " + " + model.sources.srdf.filename().string();

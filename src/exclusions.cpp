@@ -25,22 +25,23 @@ std::string_view toString(ExclusionReason reason) {
   return "?";
 }
 
-std::vector<std::pair<LinkIndex, LinkIndex>> adjacentLinkPairs(const Model& model) {
+std::vector<std::pair<LinkIndex, LinkIndex>> adjacentLinkPairs(const Model& model, Adjacency rule) {
   const Kinematics& k = model.kinematics;
   const auto n_links = static_cast<LinkIndex>(k.links.size());
-  // 1. Rigid bodies: a link hanging on its parent by a fixed joint belongs to the parent's body.
-  //    Parents come before children (Kinematics invariant), so one forward pass suffices.
+  // 1. Nodes. Rigid bodies: a link hanging on its parent by a fixed joint belongs to the parent's
+  //    body; parents come before children (Kinematics invariant), so one forward pass suffices.
   std::vector<LinkIndex> body(static_cast<std::size_t>(n_links));
   for (LinkIndex l = 0; l < n_links; ++l) {
     const JointIndex j = k.links[l].parent_joint;
-    body[l] = (j != kNoIndex && k.joints[j].type == JointType::kFixed) ? body[k.joints[j].parent_link] : l;
+    const bool merge = rule == Adjacency::kRigidBodies && j != kNoIndex && k.joints[j].type == JointType::kFixed;
+    body[l] = merge ? body[k.joints[j].parent_link] : l;
   }
   std::vector<bool> link_has_volume(static_cast<std::size_t>(n_links), false), body_has_volume(link_has_volume);
   for (const CollisionVolume& v : model.volumes) {
     link_has_volume[v.link] = true;
     body_has_volume[body[v.link]] = true;
   }
-  // 2. Bodies joined by a movable joint.
+  // 2. Nodes joined by a joint.
   std::vector<std::set<LinkIndex>> neighbours(static_cast<std::size_t>(n_links));
   for (const Joint& j : k.joints) {
     const LinkIndex a = body[j.parent_link], b = body[j.child_link];
@@ -48,7 +49,7 @@ std::vector<std::pair<LinkIndex, LinkIndex>> adjacentLinkPairs(const Model& mode
     neighbours[a].insert(b);
     neighbours[b].insert(a);
   }
-  // 3. A body without volumes connects all its neighbours, until nothing changes.
+  // 3. A node without volumes connects all its neighbours, until nothing changes.
   for (bool changed = true; changed;) {
     changed = false;
     for (LinkIndex b = 0; b < n_links; ++b) {

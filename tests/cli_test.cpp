@@ -145,7 +145,7 @@ TEST(Cli, ExclusionsWritesAnSrdfThatStopsTheBrakeAtZero) {
   ASSERT_EQ(cycle.status, 0) << cycle.out;
   EXPECT_NE(cycle.out.find("\"mode\":\"normal\""), std::string::npos) << cycle.out.substr(0, 300);
   const CliRun info = run("info " + model("panda") + " --srdf " + file + " --json");
-  EXPECT_NE(info.out.find("\"from\":\"SRDF\""), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("\"from\":\"SRDF + parent-child adjacency\""), std::string::npos) << info.out;
   EXPECT_NE(info.out.find("\"Default\":"), std::string::npos) << info.out;
   EXPECT_NE(run("help").out.find("exclusions"), std::string::npos);
   EXPECT_EQ(run("exclusions --help").status, 0);
@@ -181,11 +181,11 @@ TEST(Cli, InfoSaysWhereTheExclusionsComeFrom) {
   std::filesystem::copy_file(sca::test::modelsDir() / "panda" / "panda.urdf", dir / "panda.urdf");
   const CliRun r = run("info " + dir.string() + " --json");
   ASSERT_EQ(r.status, 0) << r.out;
-  EXPECT_NE(r.out.find("\"from\":\"adjacency (no SRDF)\""), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"from\":\"rigid-body adjacency (no SRDF)\""), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"by_reason\":{\"Adjacent\":19,\"same link\":2}"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"checked_pairs\":57"), std::string::npos) << r.out;
   const CliRun own = run("info " + model("panda") + " --json");
-  EXPECT_NE(own.out.find("\"from\":\"SRDF\",\"adjacent_checked\":0"), std::string::npos) << own.out;
+  EXPECT_NE(own.out.find("\"from\":\"SRDF + parent-child adjacency\",\"adjacent_checked\":0"), std::string::npos) << own.out;
 }
 
 }  // namespace

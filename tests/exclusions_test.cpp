@@ -4,6 +4,7 @@
 // q = 0 on every bundled model with its generated exclusions.
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <set>
 #include <string>
 #include <tuple>
@@ -52,6 +53,10 @@ TEST(AdjacentLinkPairs, FixedChainsAreOneBodyAndGeometryLessLinksJoinTheirNeighb
       {"l2", "l3"},   // through the geometry-less w
       {"l3", "l4"},   {"base", "s"}};
   EXPECT_EQ(names(m, adjacentLinkPairs(m)), expected);
+  // MoveIt's rule: links are the nodes; a fixed joint is an edge like any other.
+  const std::set<std::pair<std::string, std::string>> moveit = {
+      {"base", "l1"}, {"l1", "l1a"}, {"l1a", "l2"}, {"l2", "l3"}, {"l3", "l4"}, {"base", "s"}};
+  EXPECT_EQ(names(m, adjacentLinkPairs(m, Adjacency::kLinks)), moveit);
 }
 
 TEST(AdjacentLinkPairs, AGeometryLessRootConnectsItsChildren) {
@@ -143,16 +148,37 @@ TEST_F(Reasons, WithoutSrdfAdjacentPairsAreExcluded) {
   EXPECT_EQ(model_.checked_pairs.size(), 10u);
 }
 
-TEST_F(Reasons, AnSrdfReplacesTheDefault) {
-  std::ofstream(dir_ / "mine.srdf") << R"(<robot name="reasons"><disable_collisions link1="c" link2="d" reason="User"/></robot>)";
+TEST_F(Reasons, AnSrdfAddsToParentChildAdjacency) {
+  // The SRDF's reason wins where it names an adjacent pair.
+  std::ofstream(dir_ / "mine.srdf") << R"(<robot name="reasons"><disable_collisions link1="c" link2="d" reason="User"/>
+    <disable_collisions link1="base" link2="f" reason="Never"/></robot>)";
   const Model m = loadModel(dir_, {dir_ / "mine.srdf"});
-  ASSERT_EQ(m.excluded_pairs.size(), 1u);
-  EXPECT_EQ(m.excluded_pairs[0].reason, "User");
-  EXPECT_EQ(m.checked_pairs.size(), 14u);
+  std::map<std::string, int> by_reason;
+  for (const auto& e : m.excluded_pairs) ++by_reason[e.reason];
+  EXPECT_EQ(by_reason, (std::map<std::string, int>{{"Adjacent", 4}, {"Never", 1}, {"User", 1}}));
+  EXPECT_EQ(m.checked_pairs.size(), 9u);
   EXPECT_EQ(m.sources.srdf, dir_ / "mine.srdf");
   // The same file beside the URDF is found without the option.
   fs::copy_file(dir_ / "mine.srdf", dir_ / "reasons.srdf");
-  EXPECT_EQ(loadModel(dir_).excluded_pairs.size(), 1u);
+  EXPECT_EQ(loadModel(dir_).excluded_pairs.size(), 6u);
+}
+
+TEST(AdjacencyWithAnSrdf, RigidBodyAdjacencyIsTheSrdfsChoice) {
+  // l0 - fixed - l1 - revolute - l2: l0-l2 are adjacent as rigid bodies, not as MoveIt links.
+  test::ModelBuilder b("fixed_chain");
+  const LinkIndex l0 = b.addLink("l0", 0, JointType::kRevolute, at(0, 0, 0));
+  const LinkIndex l1 = b.addLink("l1", l0, JointType::kFixed, at(0, 0, 0.1));
+  const LinkIndex l2 = b.addLink("l2", l1, JointType::kRevolute, at(0, 0, 0.1));
+  for (const LinkIndex l : {l0, l1, l2}) b.addVolume("v" + std::to_string(l), l, 0.01, {Vector3d::Zero()});
+  const Model m = b.finish();
+  EXPECT_EQ(names(m, adjacentLinkPairs(m)), (std::set<std::pair<std::string, std::string>>{{"l0", "l1"}, {"l0", "l2"}, {"l1", "l2"}}));
+  EXPECT_EQ(names(m, adjacentLinkPairs(m, Adjacency::kLinks)), (std::set<std::pair<std::string, std::string>>{{"l0", "l1"}, {"l1", "l2"}}));
+}
+
+TEST(AdjacencyWithAnSrdf, TheBundledSrdfsKeepTheirCounts) {
+  // MoveIt's adjacency is already in every bundled SRDF: loading adds no pair to them.
+  const std::map<std::string, std::size_t> checked = {{"justin", 302}, {"baxter", 591}, {"panda", 28}};
+  for (const auto& [name, n] : checked) EXPECT_EQ(loadModel(test::modelsDir() / name).checked_pairs.size(), n) << name;
 }
 
 TEST_F(Reasons, AMissingSrdfFileIsAModelErrorNamingIt) {

@@ -14,13 +14,14 @@ int runInfo(const ParsedArgs& args, std::ostream& out) {
   const Model model = loadModelArg(args);
   std::map<std::string, int> by_reason;
   for (const auto& e : model.excluded_pairs) ++by_reason[e.reason];
-  // Checked volume pairs on adjacent links: only possible with an SRDF that does not list them.
+  // Checked volume pairs on adjacent rigid bodies: only with an SRDF that does not list them.
   std::set<std::pair<LinkIndex, LinkIndex>> adjacent;
   for (const auto& lp : adjacentLinkPairs(model)) adjacent.insert(lp);
   std::size_t adjacent_checked = 0;
   for (const VolumePair& p : model.checked_pairs)
     adjacent_checked += adjacent.count(std::minmax(model.volumes[p.a].link, model.volumes[p.b].link));
-  const std::string exclusions_from = model.sources.srdf.empty() ? "adjacency (no SRDF)" : "SRDF";
+  const std::string exclusions_from =
+      model.sources.srdf.empty() ? "rigid-body adjacency (no SRDF)" : "SRDF + parent-child adjacency";
   if (args.has("json")) {
     JsonWriter j(out);
     j.beginObject();
@@ -60,7 +61,7 @@ int runInfo(const ParsedArgs& args, std::ostream& out) {
   out << "pairs        " << model.checked_pairs.size() << " checked, " << model.excluded_pairs.size() << " excluded\n";
   for (const auto& [reason, n] : by_reason) out << "               " << std::setw(5) << n << "  " << reason << "\n";
   out << "exclusions   from " << exclusions_from;
-  if (adjacent_checked > 0) out << "; " << adjacent_checked << " checked pairs are on adjacent links (the SRDF does not list them)";
+  if (adjacent_checked > 0) out << "; " << adjacent_checked << " checked pairs are on adjacent rigid bodies (the SRDF leaves them checked)";
   out << "\n";
   out << "configs     ";
   for (const auto& c : model.configurations) out << " " << c.name;
@@ -84,7 +85,8 @@ const Registrar kInfo{Command{
     }(),
     "MODEL is a model directory (holding <name>.urdf, optionally <name>.srdf and <name>.ssv.yaml)\n"
     "or a .urdf file whose siblings are found the same way.\n"
-    "Without an SRDF, volume pairs of adjacent links are not checked (reason Adjacent; see sca exclusions).\n"
+    "Pairs of adjacent links are not checked (reason Adjacent): parent and child links (also with an SRDF),\n"
+    "and without an SRDF links joined by fixed joints count as one rigid body (see sca exclusions --help).\n"
     "JSON keys: name, dof, dof_torque, dof_position, joints, links, volumes, points, checked_pairs,\n"
     "excluded_pairs {total, by_reason, from, adjacent_checked}, mass_kg, configurations, files.",
     runInfo}};

@@ -24,22 +24,30 @@ namespace sca {
 
 /// Why a link pair is not checked. The names are MoveIt's SRDF reasons.
 enum class ExclusionReason : std::uint8_t {
-  kAdjacent,  ///< "Adjacent": one rigid body, or bodies joined by one joint (see adjacentLinkPairs)
+  kAdjacent,  ///< "Adjacent": adjacentLinkPairs with Adjacency::kRigidBodies
   kDefault,   ///< "Default": in contact at the zero configuration
   kAlways,    ///< "Always": in contact in at least ExclusionOptions::always_fraction of the samples
   kNever,     ///< "Never": in contact in none of the samples (only with include_never)
 };
 std::string_view toString(ExclusionReason reason);
 
-/// Link pairs (a < b, ascending) whose volume pairs are excluded for adjacency, both links
-/// carrying volumes:
-///  1. links joined by a chain of fixed joints form one rigid body; two links of one body are
-///     adjacent (their distance never changes);
-///  2. two bodies joined by a movable joint (parent and child) are adjacent;
-///  3. a body without volumes joins its neighbours: all bodies next to it are adjacent to each
-///     other, repeated until nothing changes (MoveIt's rule for geometry-less links, e.g. the
-///     intermediate link of a two-axis wrist).
-std::vector<std::pair<LinkIndex, LinkIndex>> adjacentLinkPairs(const Model& model);
+/// What counts as one node of the adjacency graph.
+enum class Adjacency : std::uint8_t {
+  /// Links joined by a chain of fixed joints form one rigid body (MuJoCo fuses them): two links
+  /// of one body are adjacent, and so are links of two bodies joined by a movable joint. The
+  /// rule loadModel applies without an SRDF, and the one `sca exclusions` writes.
+  kRigidBodies,
+  /// MoveIt's Setup Assistant: each link is a node, parent and child are adjacent whatever the
+  /// joint. Every MoveIt SRDF lists these pairs; loadModel adds them to any SRDF.
+  kLinks,
+};
+
+/// Link pairs (a < b, ascending), both links carrying volumes, that are adjacent under `rule`:
+/// nodes joined by a joint are adjacent, and a node without volumes joins its neighbours (all
+/// nodes next to it are adjacent to each other, repeated until nothing changes; MoveIt's rule
+/// for geometry-less links such as the middle link of a two-axis wrist).
+std::vector<std::pair<LinkIndex, LinkIndex>> adjacentLinkPairs(const Model& model,
+                                                               Adjacency rule = Adjacency::kRigidBodies);
 
 /// Append an ExcludedPair with `reason` for every volume pair between links a and b (a != b);
 /// finalizeModel then recomputes checked_pairs. Used for SRDF entries and the adjacency default.

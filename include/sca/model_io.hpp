@@ -19,9 +19,9 @@ struct LoadOptions {
 /// <name>.ssv.yaml, or from a path to a .urdf file whose siblings are found the same way
 /// (<stem>.srdf, <stem>.ssv.yaml). Links without an SSV entry get volumes from their URDF
 /// collision geometry (README.md, "Model format").
-/// Excluded pairs: with an SRDF, exactly its disable_collisions (plus volumes on the same link);
-/// without one, the pairs of adjacent links (adjacentLinkPairs in exclusions.hpp, reason
-/// "Adjacent"), as MuJoCo excludes parent and child bodies.
+/// Excluded pairs: volumes on the same link; adjacent links (reason "Adjacent", adjacentLinkPairs
+/// in exclusions.hpp): without an SRDF Adjacency::kRigidBodies, with one its disable_collisions
+/// (their reasons first) and Adjacency::kLinks, the parent-child rule MoveIt's SRDFs list.
 /// @throws ModelError naming the file, the element or line, and the problem.
 Model loadModel(const std::filesystem::path& model_path, const LoadOptions& options = {});
 
