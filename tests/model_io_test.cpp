@@ -106,9 +106,10 @@ TEST_F(ModelFiles, ValidFilesLoad) {
   EXPECT_DOUBLE_EQ(m.volumes[1].radius, 0.05);
   EXPECT_NEAR((m.volumes[1].p_L[1] - m.volumes[1].p_L[0]).norm(), 0.4, 1e-15);
   EXPECT_EQ(m.volumes[2].name, "lower_0");
-  // 6 pairs; base-upper excluded by the SRDF, lower_0-lower_1 on the same link.
-  EXPECT_EQ(m.checked_pairs.size(), 4u);
-  EXPECT_EQ(m.excluded_pairs.size(), 2u);
+  // 6 pairs; base-upper excluded by the SRDF, upper-lower_{0,1} adjacent (parent and child, not
+  // in the SRDF), lower_0-lower_1 on the same link.
+  EXPECT_EQ(m.checked_pairs.size(), 2u);
+  EXPECT_EQ(m.excluded_pairs.size(), 4u);
   EXPECT_EQ(m.params.n_p, 3);
   EXPECT_DOUBLE_EQ(m.params.d_start, 0.2);
   const NamedConfiguration* bent = m.findConfiguration("bent");
