@@ -2,6 +2,7 @@
 // <group_state name group><joint name value/></group_state> -> named configurations.
 // Other elements (group, end_effector, virtual_joint, passive_joint) are not used by sca.
 #include <cmath>
+#include <sstream>
 
 #include <tinyxml2.h>
 
@@ -9,6 +10,18 @@
 #include "io/loaders.hpp"
 
 namespace sca::detail {
+
+namespace {
+/// A <joint value="x y z qx qy qz qw"/>: seven numbers, a floating base's pose.
+bool isFloatingBasePose(const tinyxml2::XMLElement* joint) {
+  const char* value = joint->Attribute("value");
+  if (!value) return false;
+  std::istringstream in(value);
+  int n = 0;
+  for (double x; in >> x;) ++n;
+  return n == 7 && in.eof();
+}
+}  // namespace
 
 void readSrdf(const std::filesystem::path& file, Model& model) {
   const std::string f = file.string();
@@ -51,6 +64,13 @@ void readSrdf(const std::filesystem::path& file, Model& model) {
       // example-robot-data's SRDFs qualify joints with the robot name: "baxter/head_pan".
       const std::string qualifier = model.name + "/";
       if (!ji && name.rfind(qualifier, 0) == 0) ji = model.findJoint(name.substr(qualifier.size()));
+      if (!ji && isFloatingBasePose(j)) {
+        // Pinocchio's free-flyer "root_joint" (x y z qx qy qz qw): the URDF's base is fixed here.
+        model.warnings.push_back({name, "srdf_floating_base",
+                                  at(j) + "group_state '" + c.name + "': joint '" + name +
+                                      "' is a floating-base pose not in the URDF; ignored (sca's base is fixed)"});
+        continue;
+      }
       if (!ji) throw ModelError(at(j) + "group_state '" + c.name + "': unknown joint '" + name + "' (not in the URDF)");
       const Joint& joint = model.kinematics.joints[*ji];
       if (joint.type == JointType::kFixed) continue;  // MoveIt lists fixed joints in some files

@@ -1,10 +1,10 @@
 // URDF -> Kinematics. urdfdom parses the values; tinyxml2 reports malformed XML with its line,
 // and gives the file order of joints (urdfdom keeps joints in a name-sorted map).
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <sstream>
 
-#include <Eigen/Eigenvalues>
 #include <console_bridge/console.h>
 #include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
@@ -45,6 +45,26 @@ struct ElementLines {
   std::map<std::string, std::vector<int>> collision_lines;   // per link, file order
 };
 
+/// URDF scale is three numbers ("1 1 1"); anything else is refused here, with its line, before
+/// urdfdom (which would name neither).
+void checkMeshScale(const std::string& file, const tinyxml2::XMLElement& mesh) {
+  const char* scale = mesh.Attribute("scale");
+  if (!scale) return;
+  std::istringstream in(scale);
+  int n = 0;
+  std::string word;
+  bool ok = true;
+  while (in >> word) {
+    char* end = nullptr;
+    const double x = std::strtod(word.c_str(), &end);
+    if (*end != '\0' || !std::isfinite(x)) ok = false;
+    ++n;
+  }
+  if (!ok || n != 3)
+    throw ModelError(file + ":" + std::to_string(mesh.GetLineNum()) + ": <mesh scale=\"" + scale +
+                     "\">: expected three numbers \"sx sy sz\"");
+}
+
 ElementLines scanXml(const std::filesystem::path& file) {
   tinyxml2::XMLDocument doc;
   const tinyxml2::XMLError err = doc.LoadFile(file.c_str());
@@ -61,8 +81,11 @@ ElementLines scanXml(const std::filesystem::path& file) {
     if (!name) continue;
     if (tag == "link") {
       lines.link[name] = e->GetLineNum();
-      for (auto* c = e->FirstChildElement("collision"); c; c = c->NextSiblingElement("collision"))
+      for (auto* c = e->FirstChildElement("collision"); c; c = c->NextSiblingElement("collision")) {
         lines.collision_lines[name].push_back(c->GetLineNum());
+        if (const auto* g = c->FirstChildElement("geometry"))
+          if (const auto* mesh = g->FirstChildElement("mesh")) checkMeshScale(file.string(), *mesh);
+      }
     } else if (tag == "joint") {
       lines.joint[name] = e->GetLineNum();
       lines.joint_order.push_back(name);
@@ -71,179 +94,208 @@ ElementLines scanXml(const std::filesystem::path& file) {
   return lines;
 }
 
-}  // namespace
-
-UrdfContents readUrdf(const std::filesystem::path& file) {
-  const ElementLines lines = scanXml(file);
-  const std::string f = file.string();
-  auto at = [&](const std::map<std::string, int>& m, const std::string& name) {
-    const auto it = m.find(name);
-    return f + ":" + (it == m.end() ? std::string("?") : std::to_string(it->second));
-  };
-
+urdf::ModelInterfaceSharedPtr parseWithUrdfdom(const std::string& file) {
+  CaptureOutput capture;
   urdf::ModelInterfaceSharedPtr urdf;
-  {
-    CaptureOutput capture;
-    try {
-      urdf = urdf::parseURDFFile(f);
-    } catch (const std::exception& e) {
-      throw ModelError(f + ": urdfdom rejected the file: " + e.what());
-    }
-    if (!urdf || !capture.messages().empty()) {
-      throw ModelError(f + ": urdfdom rejected the file" +
-                       (capture.messages().empty() ? std::string() : ": " + capture.messages()));
+  try {
+    urdf = urdf::parseURDFFile(file);
+  } catch (const std::exception& e) {
+    throw ModelError(file + ": urdfdom rejected the file: " + e.what());
+  }
+  if (!urdf || !capture.messages().empty()) {
+    throw ModelError(file + ": urdfdom rejected the file" +
+                     (capture.messages().empty() ? std::string() : ": " + capture.messages()));
+  }
+  return urdf;
+}
+
+/// Builds the Kinematics tree depth-first from the root, children in the file order of their
+/// joints (so the depth-first order is the natural reading order of the file).
+class TreeBuilder {
+ public:
+  TreeBuilder(const std::string& file, const ElementLines& lines, const urdf::ModelInterface& urdf)
+      : file_(file), lines_(lines), urdf_(urdf) {
+    for (const std::string& jname : lines.joint_order) {
+      const auto joint = urdf.getJoint(jname);
+      if (joint) children_[joint->parent_link_name].push_back(joint);
     }
   }
 
-  UrdfContents out;
-  out.robot_name = urdf->getName();
-  Kinematics& k = out.kinematics;
-
-  // Children in file order of their joints: the depth-first order is then the natural reading
-  // order of the file.
-  std::map<std::string, std::vector<urdf::JointConstSharedPtr>> children;
-  for (const std::string& jname : lines.joint_order) {
-    const auto joint = urdf->getJoint(jname);
-    if (joint) children[joint->parent_link_name].push_back(joint);
-  }
-
-  const urdf::LinkConstSharedPtr root = urdf->getRoot();
-  if (!root) throw ModelError(f + ": the URDF has no root link");
-
-  auto addLink = [&](const urdf::Link& ul, JointIndex parent_joint) {
-    Link link;
-    link.name = ul.name;
-    link.parent_joint = parent_joint;
-    if (ul.inertial) {
-      const urdf::Inertial& in = *ul.inertial;
-      const Eigen::Isometry3d X_LI = toIsometry(in.origin);
-      Eigen::Matrix3d I_I;
-      I_I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
-      if (!std::isfinite(in.mass) || !I_I.allFinite() || !X_LI.matrix().allFinite())
-        throw ModelError(at(lines.link, ul.name) + ": link '" + ul.name + "': <inertial> has a non-finite number");
-      if (in.mass < 0.0) throw ModelError(at(lines.link, ul.name) + ": link '" + ul.name + "': negative mass");
-      link.inertia.mass = in.mass;
-      link.inertia.p_L_com = X_LI.translation();
-      link.inertia.I_com_L = X_LI.linear() * I_I * X_LI.linear().transpose();
-      if (in.mass > 0.0) {
-        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I_I);
-        const Eigen::Vector3d m = eig.eigenvalues();
-        const double tol = 1e-9 * std::max(1.0, m.cwiseAbs().maxCoeff());
-        if (m.minCoeff() < -tol || m[0] + m[1] < m[2] - tol)
-          throw ModelError(at(lines.link, ul.name) + ": link '" + ul.name +
-                           "': rotational inertia is not physically valid (must be positive semi-definite "
-                           "and satisfy the triangle inequality)");
+  Kinematics build() {
+    const urdf::LinkConstSharedPtr root = urdf_.getRoot();
+    if (!root) throw ModelError(file_ + ": the URDF has no root link");
+    addLink(*root, kNoIndex);
+    pushChildren(root->name, 0);
+    while (!stack_.empty()) {
+      const Pending p = stack_.back();
+      stack_.pop_back();
+      const urdf::Joint& uj = *p.joint;
+      Joint joint = readJoint(uj, p.parent);
+      const urdf::LinkConstSharedPtr child = urdf_.getLink(uj.child_link_name);
+      if (!child) throw ModelError(at(lines_.joint, uj.name) + ": joint '" + uj.name + "': child link '" + uj.child_link_name + "' does not exist");
+      const auto joint_index = static_cast<JointIndex>(k_.joints.size());
+      joint.child_link = static_cast<LinkIndex>(k_.links.size());
+      if (joint.type != JointType::kFixed) {
+        joint.q_index = static_cast<std::int32_t>(k_.joint_of_dof.size());
+        k_.joint_of_dof.push_back(joint_index);
       }
+      k_.joints.push_back(joint);
+      k_.links[p.parent].child_joints.push_back(joint_index);
+      const LinkIndex child_index = addLink(*child, joint_index);
+      pushChildren(child->name, child_index);
     }
-    k.links.push_back(link);
-    return static_cast<LinkIndex>(k.links.size() - 1);
-  };
+    if (k_.links.size() != urdf_.links_.size())
+      throw ModelError(file_ + ": the links do not form one tree (" + std::to_string(urdf_.links_.size()) + " links, " +
+                       std::to_string(k_.links.size()) + " reachable from the root '" + root->name + "')");
+    return std::move(k_);
+  }
 
-  // Depth-first traversal with an explicit stack (file order of children preserved).
-  addLink(*root, kNoIndex);
+ private:
   struct Pending {
     urdf::JointConstSharedPtr joint;
     LinkIndex parent;
   };
-  std::vector<Pending> stack;
-  auto pushChildren = [&](const std::string& link_name, LinkIndex index) {
-    const auto it = children.find(link_name);
-    if (it == children.end()) return;
-    for (auto j = it->second.rbegin(); j != it->second.rend(); ++j) stack.push_back({*j, index});
-  };
-  pushChildren(root->name, 0);
-  while (!stack.empty()) {
-    const Pending p = stack.back();
-    stack.pop_back();
-    const urdf::Joint& uj = *p.joint;
-    const std::string where = at(lines.joint, uj.name) + ": joint '" + uj.name + "'";
+
+  std::string at(const std::map<std::string, int>& m, const std::string& name) const {
+    const auto it = m.find(name);
+    return file_ + ":" + (it == m.end() ? std::string("?") : std::to_string(it->second));
+  }
+
+  void pushChildren(const std::string& link_name, LinkIndex index) {
+    const auto it = children_.find(link_name);
+    if (it == children_.end()) return;
+    for (auto j = it->second.rbegin(); j != it->second.rend(); ++j) stack_.push_back({*j, index});
+  }
+
+  /// The inertia as published; physical validity is checked later (applyInertiaPolicy).
+  Inertia readInertial(const urdf::Link& ul) const {
+    Inertia inertia;
+    if (!ul.inertial) return inertia;
+    const urdf::Inertial& in = *ul.inertial;
+    const Eigen::Isometry3d X_LI = toIsometry(in.origin);
+    Eigen::Matrix3d I_I;
+    I_I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+    if (!std::isfinite(in.mass) || !I_I.allFinite() || !X_LI.matrix().allFinite())
+      throw ModelError(at(lines_.link, ul.name) + ": link '" + ul.name + "': <inertial> has a non-finite number");
+    if (in.mass < 0.0) throw ModelError(at(lines_.link, ul.name) + ": link '" + ul.name + "': negative mass");
+    inertia.mass = in.mass;
+    inertia.p_L_com = X_LI.translation();
+    inertia.I_com_L = X_LI.linear() * I_I * X_LI.linear().transpose();
+    return inertia;
+  }
+
+  LinkIndex addLink(const urdf::Link& ul, JointIndex parent_joint) {
+    Link link;
+    link.name = ul.name;
+    link.parent_joint = parent_joint;
+    link.inertia = readInertial(ul);
+    k_.links.push_back(link);
+    return static_cast<LinkIndex>(k_.links.size() - 1);
+  }
+
+  Joint readJoint(const urdf::Joint& uj, LinkIndex parent) const {
+    const std::string where = at(lines_.joint, uj.name) + ": joint '" + uj.name + "'";
     Joint joint;
     joint.name = uj.name;
-    joint.parent_link = p.parent;
+    joint.parent_link = parent;
     joint.X_PJ = toIsometry(uj.parent_to_joint_origin_transform);
     if (!joint.X_PJ.matrix().allFinite()) throw ModelError(where + ": <origin> has a non-finite number");
     switch (uj.type) {
       case urdf::Joint::REVOLUTE:
       case urdf::Joint::CONTINUOUS: joint.type = JointType::kRevolute; break;
       case urdf::Joint::PRISMATIC: joint.type = JointType::kPrismatic; break;
-      case urdf::Joint::FIXED: joint.type = JointType::kFixed; break;
+      case urdf::Joint::FIXED: joint.type = JointType::kFixed; return joint;
       default:
         throw ModelError(where + ": joint type is not supported (sca takes revolute, continuous, prismatic, fixed)");
     }
-    if (joint.type != JointType::kFixed) {
-      const Eigen::Vector3d axis(uj.axis.x, uj.axis.y, uj.axis.z);
-      if (!axis.allFinite()) throw ModelError(where + ": <axis> has a non-finite number");
-      if (axis.norm() < 1e-12) throw ModelError(where + ": <axis> has zero length");
-      joint.axis_J = axis.normalized();
-      joint.q_index = static_cast<std::int32_t>(k.joint_of_dof.size());
-      k.joint_of_dof.push_back(static_cast<JointIndex>(k.joints.size()));
-      if (uj.limits && uj.type != urdf::Joint::CONTINUOUS) {
-        joint.lower = uj.limits->lower;
-        joint.upper = uj.limits->upper;
-        if (!std::isfinite(joint.lower) || !std::isfinite(joint.upper))
-          throw ModelError(where + ": <limit> has a non-finite number");
-        if (joint.lower > joint.upper) throw ModelError(where + ": <limit> lower > upper");
-      }
-      if (uj.limits) {
-        if (std::isnan(uj.limits->velocity) || std::isnan(uj.limits->effort))
-          throw ModelError(where + ": <limit> has a non-finite number");
-        if (uj.limits->velocity > 0.0) joint.velocity_limit = uj.limits->velocity;
-        if (uj.limits->effort > 0.0) joint.effort_limit = uj.limits->effort;
-      }
-      if (uj.mimic) joint.mimics = uj.mimic->joint_name;
+    const Eigen::Vector3d axis(uj.axis.x, uj.axis.y, uj.axis.z);
+    if (!axis.allFinite()) throw ModelError(where + ": <axis> has a non-finite number");
+    if (axis.norm() < 1e-12) throw ModelError(where + ": <axis> has zero length");
+    joint.axis_J = axis.normalized();
+    if (uj.limits && uj.type != urdf::Joint::CONTINUOUS) {
+      joint.lower = uj.limits->lower;
+      joint.upper = uj.limits->upper;
+      if (!std::isfinite(joint.lower) || !std::isfinite(joint.upper)) throw ModelError(where + ": <limit> has a non-finite number");
+      if (joint.lower > joint.upper) throw ModelError(where + ": <limit> lower > upper");
     }
-    const urdf::LinkConstSharedPtr child = urdf->getLink(uj.child_link_name);
-    if (!child) throw ModelError(where + ": child link '" + uj.child_link_name + "' does not exist");
-    const auto joint_index = static_cast<JointIndex>(k.joints.size());
-    joint.child_link = static_cast<LinkIndex>(k.links.size());
-    k.joints.push_back(joint);
-    k.links[p.parent].child_joints.push_back(joint_index);
-    const LinkIndex child_index = addLink(*child, joint_index);
-    pushChildren(child->name, child_index);
+    if (uj.limits) {
+      if (std::isnan(uj.limits->velocity) || std::isnan(uj.limits->effort))
+        throw ModelError(where + ": <limit> has a non-finite number");
+      if (uj.limits->velocity > 0.0) joint.velocity_limit = uj.limits->velocity;
+      if (uj.limits->effort > 0.0) joint.effort_limit = uj.limits->effort;
+    }
+    if (uj.mimic) joint.mimics = uj.mimic->joint_name;
+    return joint;
   }
-  if (k.links.size() != urdf->links_.size())
-    throw ModelError(f + ": the links do not form one tree (" + std::to_string(urdf->links_.size()) +
-                     " links, " + std::to_string(k.links.size()) + " reachable from the root '" + root->name + "')");
 
-  // Collision elements, for links the SSV file does not cover.
+  const std::string file_;
+  const ElementLines& lines_;
+  const urdf::ModelInterface& urdf_;
+  std::map<std::string, std::vector<urdf::JointConstSharedPtr>> children_;
+  std::vector<Pending> stack_;
+  Kinematics k_;
+};
+
+UrdfCollision readCollision(const urdf::Collision& uc) {
+  UrdfCollision col;
+  col.name = uc.name;
+  col.X_LG = toIsometry(uc.origin);
+  switch (uc.geometry->type) {
+    case urdf::Geometry::SPHERE:
+      col.shape = UrdfCollision::Shape::kSphere;
+      col.size.x() = static_cast<const urdf::Sphere&>(*uc.geometry).radius;
+      break;
+    case urdf::Geometry::CYLINDER: {
+      const auto& cyl = static_cast<const urdf::Cylinder&>(*uc.geometry);
+      col.shape = UrdfCollision::Shape::kCylinder;
+      col.size = Eigen::Vector3d(cyl.radius, cyl.length, 0.0);
+      break;
+    }
+    case urdf::Geometry::BOX: {
+      const auto& box = static_cast<const urdf::Box&>(*uc.geometry);
+      col.shape = UrdfCollision::Shape::kBox;
+      col.size = Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
+      break;
+    }
+    case urdf::Geometry::MESH: {
+      const auto& mesh = static_cast<const urdf::Mesh&>(*uc.geometry);
+      col.shape = UrdfCollision::Shape::kMesh;
+      col.mesh_file = mesh.filename;
+      col.mesh_scale = Eigen::Vector3d(mesh.scale.x, mesh.scale.y, mesh.scale.z);
+      break;
+    }
+  }
+  return col;
+}
+
+/// Collision elements of every link in link order (the SSV file decides later which are used).
+std::vector<UrdfCollision> readCollisions(const Kinematics& k, const ElementLines& lines, const urdf::ModelInterface& urdf) {
+  std::vector<UrdfCollision> out;
   for (const Link& link : k.links) {
-    const urdf::LinkConstSharedPtr ul = urdf->getLink(link.name);
+    const urdf::LinkConstSharedPtr ul = urdf.getLink(link.name);
     const auto line_it = lines.collision_lines.find(link.name);
     for (std::size_t c = 0; c < ul->collision_array.size(); ++c) {
       const urdf::Collision& uc = *ul->collision_array[c];
       if (!uc.geometry) continue;
-      UrdfCollision col;
+      UrdfCollision col = readCollision(uc);
       col.link = link.name;
-      col.name = uc.name;
       col.line = (line_it != lines.collision_lines.end() && c < line_it->second.size()) ? line_it->second[c] : 0;
-      col.X_LG = toIsometry(uc.origin);
-      switch (uc.geometry->type) {
-        case urdf::Geometry::SPHERE: {
-          col.shape = UrdfCollision::Shape::kSphere;
-          col.size.x() = static_cast<const urdf::Sphere&>(*uc.geometry).radius;
-          break;
-        }
-        case urdf::Geometry::CYLINDER: {
-          const auto& cyl = static_cast<const urdf::Cylinder&>(*uc.geometry);
-          col.shape = UrdfCollision::Shape::kCylinder;
-          col.size = Eigen::Vector3d(cyl.radius, cyl.length, 0.0);
-          break;
-        }
-        case urdf::Geometry::BOX: {
-          const auto& box = static_cast<const urdf::Box&>(*uc.geometry);
-          col.shape = UrdfCollision::Shape::kBox;
-          col.size = Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
-          break;
-        }
-        case urdf::Geometry::MESH: {
-          col.shape = UrdfCollision::Shape::kMesh;
-          col.mesh_file = static_cast<const urdf::Mesh&>(*uc.geometry).filename;
-          break;
-        }
-      }
-      out.collisions.push_back(col);
+      out.push_back(col);
     }
   }
+  return out;
+}
+
+}  // namespace
+
+UrdfContents readUrdf(const std::filesystem::path& file) {
+  const ElementLines lines = scanXml(file);
+  const urdf::ModelInterfaceSharedPtr urdf = parseWithUrdfdom(file.string());
+  UrdfContents out;
+  out.robot_name = urdf->getName();
+  out.kinematics = TreeBuilder(file.string(), lines, *urdf).build();
+  out.collisions = readCollisions(out.kinematics, lines, *urdf);
+  out.link_lines = lines.link;
   return out;
 }
 

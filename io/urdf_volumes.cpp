@@ -4,12 +4,16 @@
 // spheres of its radius is one capsule and becomes one volume (exact when the sphere centres are
 // the cylinder's end points; when they are off by delta <= 1 mm, as with rpy="1.57 0 0" for pi/2,
 // the capsule runs between the sphere centres with radius r + delta, a superset of all three);
-// a mesh is an error unless the SSV file covers the link.
+// a mesh is read (package:// resolved), its convex hull fitted by a swept-sphere volume
+// (fitSsv, mesh.hpp) in the link frame, and the model gets a warning saying so.
 #include <algorithm>
 #include <array>
 #include <cmath>
 
+#include <cstdio>
+
 #include "sca/errors.hpp"
+#include "sca/mesh.hpp"
 #include "io/loaders.hpp"
 
 namespace sca::detail {
@@ -27,10 +31,34 @@ std::string describe(const std::filesystem::path& urdf, const UrdfCollision& c) 
   return urdf.string() + ":" + (c.line > 0 ? std::to_string(c.line) : std::string("?")) + ": link '" + c.link + "'";
 }
 
+/// Mesh -> fitted volume in the link frame: vertices through scale and the <collision> origin.
+void fitMesh(const UrdfCollision& c, const std::string& where, const UrdfVolumeOptions& options, CollisionVolume& v,
+             Model& model) {
+  if (!(c.mesh_scale.array() != 0.0).all())
+    throw ModelError(where + ": mesh '" + c.mesh_file + "': scale has a zero component");
+  const std::filesystem::path file = resolveMeshUri(options.resolver, c.mesh_file, where);
+  const TriangleMesh mesh = loadCollisionMesh(file, c.mesh_scale);
+  std::vector<Eigen::Vector3d> p_L;
+  p_L.reserve(mesh.vertices.size());
+  for (const auto& p_M : mesh.vertices) p_L.push_back(c.X_LG * p_M);
+  const ConvexHull hull = convexHull(p_L);
+  const SsvFit fit = fitSsv(hull.vertices, options.max_fit_points, options.fit_seed);
+  v.radius = fit.radius;
+  v.p_L = fit.points;
+  v.source = "fit:" + c.mesh_file;
+  v.mesh_path = file;
+  v.mesh_scale = c.mesh_scale;
+  v.X_LM = c.X_LG;
+  char text[160];
+  std::snprintf(text, sizeof text, "%zu points, radius %.4f m, volume %.3g m^3 = %.2f x the mesh hull's", fit.points.size(),
+                fit.radius, fit.volume, hull.volume > 0.0 ? fit.volume / hull.volume : 0.0);
+  model.warnings.push_back({c.link, "volume_fitted", "no SSV entry: fitted mesh '" + c.mesh_file + "': " + text});
+}
+
 }  // namespace
 
 void addUrdfVolumes(const std::filesystem::path& urdf_file, const std::vector<UrdfCollision>& collisions,
-                    const std::vector<std::string>& covered, Model& model) {
+                    const std::vector<std::string>& covered, const UrdfVolumeOptions& options, Model& model) {
   // Group per link, in link order.
   for (const Link& link : model.kinematics.links) {
     if (covers(covered, link.name)) continue;
@@ -70,16 +98,16 @@ void addUrdfVolumes(const std::filesystem::path& urdf_file, const std::vector<Ur
       const std::string where = describe(urdf_file, c);
       CollisionVolume v;
       v.link = link_index;
-      v.source = "urdf:" + std::to_string(c.line);
+      v.source_line = c.line;
       const Eigen::Isometry3d& X = c.X_LG;
       if (!X.matrix().allFinite() || !c.size.allFinite())
         throw ModelError(where + ": collision geometry has a non-finite number");
       switch (c.shape) {
         case UrdfCollision::Shape::kMesh:
-          throw ModelError(where + ": mesh collision geometry '" + c.mesh_file +
-                           "' cannot be converted; give the link a volume in the SSV file (or list it under "
-                           "ignore_urdf_collision)");
+          fitMesh(c, where, options, v, model);
+          break;
         case UrdfCollision::Shape::kSphere:
+          v.source = "urdf:sphere";
           if (!(c.size.x() > 0.0)) throw ModelError(where + ": sphere radius must be > 0");
           v.radius = c.size.x();
           v.p_L = {X.translation()};
@@ -88,6 +116,7 @@ void addUrdfVolumes(const std::filesystem::path& urdf_file, const std::vector<Ur
           if (!(c.size.x() > 0.0) || !(c.size.y() >= 0.0))
             throw ModelError(where + ": cylinder needs radius > 0 and length >= 0");
           v.radius = c.size.x();
+          v.source = "urdf:cylinder";
           const auto ends = cylinderEnds(c);
           v.p_L = {ends[0], ends[1]};
           for (int e = 0; e < 2; ++e) {
@@ -96,7 +125,7 @@ void addUrdfVolumes(const std::filesystem::path& urdf_file, const std::vector<Ur
               if (merged_into[j] != static_cast<int>(i) || (centre - ends[e]).norm() > kMergeDistance) continue;
               v.radius = std::max(v.radius, c.size.x() + (centre - ends[e]).norm());  // superset of the cylinder
               v.p_L[e] = centre;
-              v.source += "+sphere:" + std::to_string(mine[j]->line);
+              v.source += "+sphere";
               break;
             }
           }
@@ -105,6 +134,7 @@ void addUrdfVolumes(const std::filesystem::path& urdf_file, const std::vector<Ur
         case UrdfCollision::Shape::kBox: {
           if (!(c.size.minCoeff() > 0.0)) throw ModelError(where + ": box dimensions must be > 0");
           v.radius = kBoxRadius;
+          v.source = "urdf:box";
           const Eigen::Vector3d h = 0.5 * c.size;
           for (int k = 0; k < 8; ++k)
             v.p_L.push_back(X * Eigen::Vector3d((k & 1) ? h.x() : -h.x(), (k & 2) ? h.y() : -h.y(), (k & 4) ? h.z() : -h.z()));

@@ -78,9 +78,29 @@ void printHelp(const Command& command, std::ostream& out) {
   out << "  --help                    this text\n";
 }
 
+std::vector<OptionSpec> modelOptions() {
+  return {{"package-path", "DIR[:DIR...]", "folders holding ROS packages, for package:// mesh URIs (before SCA_PACKAGE_PATH, ROS_PACKAGE_PATH)"},
+          {"strict-inertia", "", "refuse a physically invalid inertia instead of repairing it"}};
+}
+
+LoadOptions loadOptions(const ParsedArgs& args) {
+  LoadOptions options;
+  if (const auto list = args.value("package-path")) {
+    std::stringstream ss(*list);
+    std::string item;
+    while (std::getline(ss, item, ':'))
+      if (!item.empty()) options.package_path.emplace_back(item);
+    if (options.package_path.empty()) throw UsageError("--package-path needs at least one folder");
+  }
+  options.strict_inertia = args.has("strict-inertia");
+  return options;
+}
+
 std::vector<OptionSpec> configurationOptions() {
-  return {{"config", "NAME", "a named configuration of the SRDF (e.g. home, arms_crossed)"},
-          {"q", "V1,V2,...", "joint positions in the model's q order (sca info --json: joints)"}};
+  std::vector<OptionSpec> o = {{"config", "NAME", "a named configuration of the SRDF (e.g. home, arms_crossed)"},
+                               {"q", "V1,V2,...", "joint positions in the model's q order (sca info --json: joints)"}};
+  for (auto& m : modelOptions()) o.push_back(m);
+  return o;
 }
 
 Eigen::VectorXd parseVector(const std::string& text, std::int32_t expected_size, const std::string& what) {

@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 
 #include "sca/model.hpp"
+#include "sca/model_io.hpp"
 
 namespace sca::cli {
 
@@ -58,7 +59,12 @@ const std::vector<Command>& commands();
 ParsedArgs parseArgs(const Command& command, const std::vector<std::string>& argv);
 void printHelp(const Command& command, std::ostream& out);
 
-/// Options shared by commands that take a configuration.
+/// Options of every command that reads a model: --package-path, --strict-inertia.
+std::vector<OptionSpec> modelOptions();
+/// The LoadOptions those options select (UsageError for an empty --package-path).
+LoadOptions loadOptions(const ParsedArgs& args);
+
+/// Options shared by commands that take a configuration (modelOptions() included).
 std::vector<OptionSpec> configurationOptions();
 /// The q selected by --config NAME or --q v1,v2,... (default: all zeros).
 /// Throws UsageError for an unknown configuration or a q of the wrong length / non-number.

@@ -9,7 +9,7 @@ namespace sca::cli {
 namespace {
 
 int runInfo(const ParsedArgs& args, std::ostream& out) {
-  const Model model = loadModel(args.positional[0]);
+  const Model model = loadModel(args.positional[0], loadOptions(args));
   std::map<std::string, int> by_reason;
   for (const auto& e : model.excluded_pairs) ++by_reason[e.reason];
   if (args.has("json")) {
@@ -37,6 +37,18 @@ int runInfo(const ParsedArgs& args, std::ostream& out) {
     j.key("configurations").beginArray();
     for (const auto& c : model.configurations) j.value(c.name);
     j.endArray();
+    j.key("volume_details").beginArray();
+    for (const auto& v : model.volumes) {
+      j.beginObject().field("name", v.name).field("link", model.kinematics.links[v.link].name).field("radius", v.radius)
+          .field("points", v.p_L.size()).field("source", v.source);
+      if (!v.mesh_path.empty()) j.field("mesh", v.mesh_path.string());
+      j.endObject();
+    }
+    j.endArray();
+    j.key("warnings").beginArray();
+    for (const auto& w : model.warnings)
+      j.beginObject().field("subject", w.subject).field("kind", w.kind).field("message", w.message).endObject();
+    j.endArray();
     j.key("files").beginObject().field("urdf", model.sources.urdf.string())
         .field("srdf", model.sources.srdf.string()).field("ssv", model.sources.ssv.string()).endObject();
     j.endObject();
@@ -52,6 +64,8 @@ int runInfo(const ParsedArgs& args, std::ostream& out) {
   for (const auto& [reason, n] : by_reason) out << "               " << std::setw(5) << n << "  " << reason << "\n";
   out << "configs     ";
   for (const auto& c : model.configurations) out << " " << c.name;
+  if (!model.warnings.empty()) out << "\nwarnings     " << model.warnings.size() << " (the model loaded; read them)";
+  for (const auto& w : model.warnings) out << "\n  " << w.subject << ": " << w.message;
   out << "\njoints (q order):\n";
   for (std::int32_t i = 0; i < model.dof(); ++i) {
     const Joint& joint = model.kinematics.joints[model.kinematics.joint_of_dof[i]];
@@ -61,15 +75,22 @@ int runInfo(const ParsedArgs& args, std::ostream& out) {
   return 0;
 }
 
+std::vector<OptionSpec> infoOptions() {
+  std::vector<OptionSpec> o = {{"json", "", "machine-readable output"}};
+  for (auto& m : modelOptions()) o.push_back(m);
+  return o;
+}
+
 const Registrar kInfo{Command{
     "info",
     "what a model holds: DoF by control mode, joints in q order, volumes, pairs, mass",
     {"MODEL"},
-    {{"json", "", "machine-readable output"}},
+    infoOptions(),
     "MODEL is a model directory (holding <name>.urdf, optionally <name>.srdf and <name>.ssv.yaml)\n"
     "or a .urdf file whose siblings are found the same way.\n"
     "JSON keys: name, dof, dof_torque, dof_position, joints, links, volumes, points, checked_pairs,\n"
-    "excluded_pairs {total, by_reason}, mass_kg, configurations, files.",
+    "excluded_pairs {total, by_reason}, mass_kg, configurations, volume_details [{name, link, radius,\n"
+    "points, source (ssv, urdf:<shape>, fit:<mesh>), mesh}], warnings [{subject, kind, message}], files.",
     runInfo}};
 
 }  // namespace

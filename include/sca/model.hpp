@@ -94,7 +94,15 @@ struct CollisionVolume {
   double radius = 0.0;                ///< r > 0 [m]
   std::vector<Eigen::Vector3d> p_L;   ///< generating points in the link frame, at least one
   double F_max = 0.0;                 ///< maximum repulsive force of fields on this volume (15) [N]
-  std::string source;                 ///< "ssv" or the URDF collision element it came from
+  /// Where the volume came from: "ssv" (SSV file), "urdf:<shape>" (converted URDF geometry:
+  /// sphere, cylinder, cylinder+spheres, box) or "fit:<mesh file as the URDF names it>" (fitted).
+  std::string source;
+  std::int32_t source_line = 0;       ///< line of the SSV entry or URDF <collision>; 0 unknown
+  /// Fitted volumes only (source "fit:..."): the mesh that was read, its URDF scale and the
+  /// mesh frame M in the link frame (the <collision> <origin>), so a viewer can draw the source.
+  std::filesystem::path mesh_path;
+  Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();
+  Eigen::Isometry3d X_LM = Eigen::Isometry3d::Identity();
 };
 
 /// An unordered pair of volumes, stored with a < b.
@@ -143,6 +151,14 @@ struct NamedConfiguration {
   Eigen::VectorXd q;
 };
 
+/// Something in the model files that loading accepted but the user should know about, e.g. an
+/// inertia that was not physically valid and was repaired, or a mesh link fitted on the fly.
+struct ModelWarning {
+  std::string subject;  ///< the link (or volume) concerned
+  std::string kind;     ///< "inertia_repaired", "volume_fitted", ...
+  std::string message;  ///< one line: what was wrong, by how much, what was done
+};
+
 struct ModelSources {
   std::filesystem::path urdf, srdf, ssv;  ///< empty where the file was absent
 };
@@ -156,6 +172,7 @@ struct Model {
   std::vector<ExcludedPair> excluded_pairs;
   AvoidanceParameters params;
   std::vector<NamedConfiguration> configurations;
+  std::vector<ModelWarning> warnings;  ///< in file order; `sca info` prints them
 
   std::int32_t dof() const { return kinematics.dof(); }
   std::int32_t dofTorque() const;

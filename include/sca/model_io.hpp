@@ -3,19 +3,36 @@
 /// Loading a Model from files: URDF (urdfdom) for the tree and inertias, SRDF for excluded pairs
 /// and named configurations, an SSV file (YAML) for volumes and avoidance parameters.
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "sca/model.hpp"
 
 namespace sca {
+
+/// How loadModel reads what the files leave open. The default reads a URDF as published:
+/// package:// URIs against the environment and the URDF's ancestors, invalid inertias repaired
+/// (with a warning), mesh links without an SSV entry fitted on the fly.
+struct LoadOptions {
+  /// Package roots searched first for package://NAME/... (the folders that hold NAME), then
+  /// SCA_PACKAGE_PATH, ROS_PACKAGE_PATH (when use_environment) and the URDF's ancestor folders.
+  std::vector<std::filesystem::path> package_path;
+  bool use_environment = true;
+  /// An inertia that is not physically valid is an error instead of a repair (also the SSV
+  /// file's `inertia: strict`).
+  bool strict_inertia = false;
+  std::int32_t max_fit_points = 8;  ///< k = 1..max_fit_points generating points per fitted mesh
+  std::uint32_t fit_seed = 1;       ///< seed of the fit's randomized moves (deterministic)
+};
 
 /// Load a model from a directory holding <name>.urdf and optionally <name>.srdf and
 /// <name>.ssv.yaml, or from a path to a .urdf file whose siblings are found the same way
 /// (<stem>.srdf, <stem>.ssv.yaml). Links without an SSV entry get volumes from their URDF
 /// collision geometry (README.md, "Model format").
 /// @throws ModelError naming the file, the element or line, and the problem.
-Model loadModel(const std::filesystem::path& model_path);
+Model loadModel(const std::filesystem::path& model_path, const LoadOptions& options = {});
 
 /// Validate a hand-built model and fill its derived fields: checks the tree invariants of
 /// Kinematics, finite numbers, unit axes, positive radii; computes checked_pairs from
