@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "sca/exclusions.hpp"
+#include "sca/model_io.hpp"
 #include "tools/cli.hpp"
 
 namespace sca::cli {
@@ -60,7 +61,7 @@ std::uint64_t parseCount(const ParsedArgs& args, const std::string& name, std::u
 }
 
 int runExclusions(const ParsedArgs& args, std::ostream& out) {
-  const Model model = loadModelArg(args);
+  const Model model = loadModel(args.positional[0], loadOptions(args));
   ExclusionOptions options;
   options.samples = parseCount(args, "samples", options.samples);
   options.seed = parseCount(args, "seed", options.seed);
