@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# make bench: run the benchmark executables on the bundled Justin-like model, record the JSON
-# and a markdown table per executable under results/, and print the tables; then regenerate the
-# accuracy tables the READMEs quote (characterization, backend / distance / pipeline equivalence,
-# coupled reflected mass) from their tests, so that every README figure comes from results/.
+# make bench: run the benchmark executables on every bundled model (models/models.txt, one row per
+# benchmark and model), record the JSON and a markdown table per executable under results/, and
+# print the tables; then regenerate the accuracy tables the READMEs quote (characterization,
+# backend / distance / pipeline equivalence, coupled reflected mass) from their tests, so that
+# every README figure comes from results/.
 #   usage: scripts/run-bench.sh [BUILD_DIR]
 #   env: REPS=10, MIN_TIME=0.2, FILTER=regex (benchmarks); LONG=1 runs the equivalence tests'
 #        long variants (SCA_LONG_TESTS=1: 100,000 configurations per model, tens of minutes);

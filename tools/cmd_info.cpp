@@ -1,7 +1,9 @@
 // sca info MODEL [--json]: what a model holds.
 #include <iomanip>
 #include <map>
+#include <set>
 
+#include "sca/exclusions.hpp"
 #include "sca/model_io.hpp"
 #include "tools/cli.hpp"
 
@@ -9,9 +11,17 @@ namespace sca::cli {
 namespace {
 
 int runInfo(const ParsedArgs& args, std::ostream& out) {
-  const Model model = loadModel(args.positional[0]);
+  const Model model = loadModel(args.positional[0], loadOptions(args));
   std::map<std::string, int> by_reason;
   for (const auto& e : model.excluded_pairs) ++by_reason[e.reason];
+  // Checked volume pairs on adjacent rigid bodies: only with an SRDF that does not list them.
+  std::set<std::pair<LinkIndex, LinkIndex>> adjacent;
+  for (const auto& lp : adjacentLinkPairs(model)) adjacent.insert(lp);
+  std::size_t adjacent_checked = 0;
+  for (const VolumePair& p : model.checked_pairs)
+    adjacent_checked += adjacent.count(std::minmax(model.volumes[p.a].link, model.volumes[p.b].link));
+  const std::string exclusions_from =
+      model.sources.srdf.empty() ? "rigid-body adjacency (no SRDF)" : "SRDF + parent-child adjacency";
   if (args.has("json")) {
     JsonWriter j(out);
     j.beginObject();
@@ -32,10 +42,22 @@ int runInfo(const ParsedArgs& args, std::ostream& out) {
     j.key("excluded_pairs").beginObject().field("total", model.excluded_pairs.size());
     j.key("by_reason").beginObject();
     for (const auto& [reason, n] : by_reason) j.field(reason, n);
-    j.endObject().endObject();
+    j.endObject().field("from", exclusions_from).field("adjacent_checked", adjacent_checked).endObject();
     j.field("mass_kg", model.totalMass());
     j.key("configurations").beginArray();
     for (const auto& c : model.configurations) j.value(c.name);
+    j.endArray();
+    j.key("volume_details").beginArray();
+    for (const auto& v : model.volumes) {
+      j.beginObject().field("name", v.name).field("link", model.kinematics.links[v.link].name).field("radius", v.radius)
+          .field("points", v.p_L.size()).field("source", v.source);
+      if (!v.mesh_path.empty()) j.field("mesh", v.mesh_path.string());
+      j.endObject();
+    }
+    j.endArray();
+    j.key("warnings").beginArray();
+    for (const auto& w : model.warnings)
+      j.beginObject().field("subject", w.subject).field("kind", w.kind).field("message", w.message).endObject();
     j.endArray();
     j.key("files").beginObject().field("urdf", model.sources.urdf.string())
         .field("srdf", model.sources.srdf.string()).field("ssv", model.sources.ssv.string()).endObject();
@@ -50,8 +72,13 @@ int runInfo(const ParsedArgs& args, std::ostream& out) {
   out << "volumes      " << model.volumes.size() << " with " << model.pointCount() << " generating points\n";
   out << "pairs        " << model.checked_pairs.size() << " checked, " << model.excluded_pairs.size() << " excluded\n";
   for (const auto& [reason, n] : by_reason) out << "               " << std::setw(5) << n << "  " << reason << "\n";
+  out << "exclusions   from " << exclusions_from;
+  if (adjacent_checked > 0) out << "; " << adjacent_checked << " checked pairs are on adjacent rigid bodies (the SRDF leaves them checked)";
+  out << "\n";
   out << "configs     ";
   for (const auto& c : model.configurations) out << " " << c.name;
+  if (!model.warnings.empty()) out << "\nwarnings     " << model.warnings.size() << " (the model loaded; read them)";
+  for (const auto& w : model.warnings) out << "\n  " << w.subject << ": " << w.message;
   out << "\njoints (q order):\n";
   for (std::int32_t i = 0; i < model.dof(); ++i) {
     const Joint& joint = model.kinematics.joints[model.kinematics.joint_of_dof[i]];
@@ -61,15 +88,25 @@ int runInfo(const ParsedArgs& args, std::ostream& out) {
   return 0;
 }
 
+std::vector<OptionSpec> infoOptions() {
+  std::vector<OptionSpec> o = {{"json", "", "machine-readable output"}};
+  for (auto& m : modelOptions()) o.push_back(m);
+  return o;
+}
+
 const Registrar kInfo{Command{
     "info",
     "what a model holds: DoF by control mode, joints in q order, volumes, pairs, mass",
     {"MODEL"},
-    {{"json", "", "machine-readable output"}},
+    infoOptions(),
     "MODEL is a model directory (holding <name>.urdf, optionally <name>.srdf and <name>.ssv.yaml)\n"
     "or a .urdf file whose siblings are found the same way.\n"
+    "Pairs of adjacent links are not checked (reason Adjacent): parent and child links (also with an SRDF),\n"
+    "and without an SRDF links joined by fixed joints count as one rigid body (see sca exclusions --help).\n"
     "JSON keys: name, dof, dof_torque, dof_position, joints, links, volumes, points, checked_pairs,\n"
-    "excluded_pairs {total, by_reason}, mass_kg, configurations, files.",
+    "excluded_pairs {total, by_reason, from, adjacent_checked}, mass_kg, configurations, volume_details\n"
+    "[{name, link, radius, points, source (ssv, urdf:<shape>, fit:<mesh>), mesh}], warnings [{subject, kind,\n"
+    "message}], files.",
     runInfo}};
 
 }  // namespace
