@@ -57,6 +57,7 @@ std::string_view toString(DistanceStatus s) {
     case DistanceStatus::kSeparated: return "separated";
     case DistanceStatus::kPenetrating: return "penetrating";
     case DistanceStatus::kNotConverged: return "not_converged";
+    case DistanceStatus::kCulled: return "culled";
   }
   return "unknown";
 }

@@ -21,8 +21,10 @@ int runDistance(const ParsedArgs& args, std::ostream& out) {
   std::vector<Eigen::Isometry3d> X_WL(model.kinematics.links.size());
   computeLinkPoses(model, q, X_WL);
   std::vector<PairDistance> all(model.checked_pairs.size());
-  backend->computeDistances(X_WL, all);
   const std::size_t n_p = args.has("all") ? all.size() : static_cast<std::size_t>(model.params.n_p);
+  // --all: the full query; otherwise the "closest n_p" query (exact culling where the backend can).
+  if (args.has("all")) backend->computeDistances(X_WL, all);
+  else backend->computeClosestDistances(X_WL, n_p, all);
   std::vector<ContactPair> closest(std::min(n_p, all.size()));
   const std::size_t n = selectClosestPairs(model, all, X_WL, closest.size(), closest);
 

@@ -20,6 +20,10 @@ enum class DistanceStatus : std::uint8_t {
   kSeparated,    ///< cores apart: d' > 0, exact to the backend's tolerance
   kPenetrating,  ///< cores intersect (d' = 0): distance = -depth - r_a - r_b
   kNotConverged, ///< iteration bound hit; distance is a lower bound (safe side)
+  /// computeClosestDistances only: the pair was not computed because it cannot be among the n_p
+  /// closest. `distance` is a certified lower bound, larger than the n_p-th smallest distance;
+  /// points and direction are unset.
+  kCulled,
 };
 std::string_view toString(DistanceStatus status);
 
@@ -57,6 +61,19 @@ class DistanceBackend {
   /// @pre X_WL.size() == links, out.size() == model.checked_pairs.size(). Never throws.
   virtual void computeDistances(std::span<const Eigen::Isometry3d> X_WL,
                                 std::span<PairDistance> out) = 0;
+  /// True when computeClosestDistances culls (skips pairs that cannot be among the n_p closest).
+  virtual bool cullsPairs() const { return false; }
+  /// The "closest n_p" query (III.A): every pair among the n_p closest gets its exact result,
+  /// bitwise what computeDistances gives it; any other pair either that too or status kCulled
+  /// with a certified lower bound that is larger than the n_p-th smallest distance. So
+  /// selectClosestPairs(out, n_p) returns exactly the pairs (and order) it returns after
+  /// computeDistances. Default (backends that cannot cull): computeDistances.
+  /// @pre as computeDistances. Never throws.
+  virtual void computeClosestDistances(std::span<const Eigen::Isometry3d> X_WL, std::size_t n_p,
+                                       std::span<PairDistance> out) {
+    (void)n_p;
+    computeDistances(X_WL, out);
+  }
 };
 
 struct BackendInfo {

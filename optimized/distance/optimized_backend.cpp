@@ -1,7 +1,11 @@
 // The optimized distance backend: SoA points, vectorized (2), closed forms and lean GJK (3)-(5).
 #include "optimized/distance/optimized_backend.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <memory>
+#include <numeric>
 
 #include "src/registry.hpp"
 
@@ -12,17 +16,17 @@ static_assert(sizeof(Eigen::Isometry3d) == 16 * sizeof(double), "Isometry3d stor
 OptimizedDistanceBackend::OptimizedDistanceBackend(const Model& model)
     : link_count_(model.kinematics.links.size()), transform_(selectTransformKernel()), gjk_(selectGjkKernel()) {
   std::vector<std::int32_t> first(model.volumes.size());
+  auto push = [&](const Eigen::Vector3d& p, std::int32_t link) {
+    x_L_.push_back(p.x());
+    y_L_.push_back(p.y());
+    z_L_.push_back(p.z());
+    pose_offset_.push_back(16 * link);
+  };
   for (std::size_t v = 0; v < model.volumes.size(); ++v) {
     const CollisionVolume& vol = model.volumes[v];
     // Hulls of 3+ points (the GJK's) start on a multiple of 4 and are padded to one with copies
     // of their point 0 (same link: bitwise the same world point), for the 4-wide support search.
     const bool padded = vol.p_L.size() >= 3;
-    auto push = [&](const Eigen::Vector3d& p, std::int32_t link) {
-      x_L_.push_back(p.x());
-      y_L_.push_back(p.y());
-      z_L_.push_back(p.z());
-      pose_offset_.push_back(16 * link);
-    };
     if (padded)
       while (x_L_.size() % 4 != 0) push(Eigen::Vector3d::Zero(), 0);
     first[v] = static_cast<std::int32_t>(x_L_.size());
@@ -30,12 +34,28 @@ OptimizedDistanceBackend::OptimizedDistanceBackend(const Model& model)
     if (padded)
       while (x_L_.size() % 4 != 0) push(vol.p_L.front(), vol.link);
   }
-  while (x_L_.size() % 4 != 0) {  // padding for the 4-wide kernel: the root's pose, point 0
-    x_L_.push_back(0.0);
-    y_L_.push_back(0.0);
-    z_L_.push_back(0.0);
-    pose_offset_.push_back(0);
+  // Bounding spheres for the culling query: centre of the points' bounding box, radius the
+  // farthest point plus the volume's radius. Exact for spheres, tight for capsules. The centres
+  // are SoA points after the generating points, so (2) moves them in the same pass.
+  while (x_L_.size() % 4 != 0) push(Eigen::Vector3d::Zero(), 0);
+  std::vector<std::int32_t> centre(model.volumes.size());
+  std::vector<double> reach(model.volumes.size());
+  for (std::size_t v = 0; v < model.volumes.size(); ++v) {
+    const CollisionVolume& vol = model.volumes[v];
+    Eigen::Vector3d lo = vol.p_L.front(), hi = vol.p_L.front();
+    for (const Eigen::Vector3d& p : vol.p_L) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    const Eigen::Vector3d c = 0.5 * (lo + hi);
+    double farthest = 0.0;
+    for (const Eigen::Vector3d& p : vol.p_L) farthest = std::max(farthest, (p - c).norm());
+    // Rounding of the centre and of |p - c|: a relative 1e-12 covers both with room to spare.
+    reach[v] = farthest * (1.0 + 1e-12) + vol.radius;
+    centre[v] = static_cast<std::int32_t>(x_L_.size());
+    push(c, vol.link);
   }
+  while (x_L_.size() % 4 != 0) push(Eigen::Vector3d::Zero(), 0);  // padding: root pose, point 0
   x_W_.resize(x_L_.size());
   y_W_.resize(x_L_.size());
   z_W_.resize(x_L_.size());
@@ -46,11 +66,20 @@ OptimizedDistanceBackend::OptimizedDistanceBackend(const Model& model)
     const PairRecord rec{static_cast<std::int32_t>(k), first[vp.a], first[vp.b],
                          static_cast<std::int32_t>(a.p_L.size()), static_cast<std::int32_t>(b.p_L.size()),
                          a.radius, b.radius};
+    by_index_.push_back(rec);
+    centre_a_.push_back(centre[vp.a]);
+    centre_b_.push_back(centre[vp.b]);
+    reach_.push_back(reach[vp.a] + reach[vp.b] + kBoundMargin);
     if (rec.n_a == 1 && rec.n_b == 1) pp_.push_back(rec);
     else if ((rec.n_a == 1 && rec.n_b == 2) || (rec.n_a == 2 && rec.n_b == 1)) ps_.push_back(rec);
     else if (rec.n_a == 2 && rec.n_b == 2) ss_.push_back(rec);
     else hull_.push_back(rec);
   }
+  bound_.assign(model.checked_pairs.size(), 0.0);
+  order_.resize(model.checked_pairs.size());
+  std::iota(order_.begin(), order_.end(), 0);
+  candidates_.reserve(model.checked_pairs.size());
+  kept_.reserve(model.checked_pairs.size());
 }
 
 void OptimizedDistanceBackend::write(const PairRecord& p, const CoreResult& core, PairDistance& out) {
@@ -64,15 +93,99 @@ void OptimizedDistanceBackend::write(const PairRecord& p, const CoreResult& core
                                                        : DistanceStatus::kNotConverged;
 }
 
+namespace {
+CoreResult separatedOrPenetrating(V3 p_a, V3 p_b) {
+  const double d = std::sqrt(norm2(p_b - p_a));
+  return CoreResult{p_a, p_b, d, !(d > kIntersectTol), true};
+}
+}  // namespace
+
+void OptimizedDistanceBackend::computePair(const PairRecord& p, PairDistance& out) {
+  // The same closed forms / GJK and the same argument order as the grouped loops of
+  // computeDistances: bitwise the same result.
+  if (p.n_a == 1 && p.n_b == 1) {
+    write(p, separatedOrPenetrating(point(p.off_a), point(p.off_b)), out);
+  } else if (p.n_a == 1 && p.n_b == 2) {
+    const V3 x = point(p.off_a);
+    write(p, separatedOrPenetrating(x, closestPointSegment(point(p.off_b), point(p.off_b + 1), x)), out);
+  } else if (p.n_a == 2 && p.n_b == 1) {
+    const V3 x = point(p.off_b);
+    write(p, separatedOrPenetrating(closestPointSegment(point(p.off_a), point(p.off_a + 1), x), x), out);
+  } else if (p.n_a == 2 && p.n_b == 2) {
+    V3 c_a, c_b;
+    closestSegmentSegment(point(p.off_a), point(p.off_a + 1), point(p.off_b), point(p.off_b + 1), c_a, c_b);
+    write(p, separatedOrPenetrating(c_a, c_b), out);
+  } else {
+    write(p, gjk_(hull(p.off_a, p.n_a), hull(p.off_b, p.n_b)), out);
+  }
+}
+
+void OptimizedDistanceBackend::computeClosestDistances(std::span<const Eigen::Isometry3d> X_WL, std::size_t n_p,
+                                                       std::span<PairDistance> out) {
+  const std::size_t count = by_index_.size();
+  const std::size_t n = std::min(n_p, count);
+  if (n == count) {  // nothing to cull
+    computeDistances(X_WL, out);
+    last_exact_count_ = count;
+    return;
+  }
+  const PointsSoA p_L{x_L_.data(), y_L_.data(), z_L_.data(), pose_offset_.data(), x_L_.size()};
+  transform_(p_L, X_WL.data()->data(), x_W_.data(), y_W_.data(), z_W_.data());  // (2), centres included
+
+  // Certified lower bounds: d >= |c_a - c_b| - R_a - R_b, separated or penetrating (a hull inside
+  // its sphere cannot penetrate deeper than the spheres overlap). NaN (never from finite poses)
+  // becomes -inf: such a pair is always computed.
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::int32_t a = centre_a_[k], b = centre_b_[k];
+    const double dx = x_W_[b] - x_W_[a], dy = y_W_[b] - y_W_[a], dz = z_W_[b] - z_W_[a];
+    const double bound = std::sqrt(dx * dx + dy * dy + dz * dz) - reach_[k];
+    bound_[k] = bound == bound ? bound : -std::numeric_limits<double>::infinity();
+  }
+  // Seed: the n pairs of smallest bound, exactly (order_ is last call's permutation: nearly
+  // partitioned already along a smooth motion).
+  const auto by_bound = [this](std::int32_t x, std::int32_t y) { return bound_[x] < bound_[y]; };
+  std::nth_element(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(n - 1), order_.end(), by_bound);
+  const auto farther = [](const Kept& x, const Kept& y) {  // heap order: the selection's strict order
+    return x.distance < y.distance || (x.distance == y.distance && x.pair < y.pair);
+  };
+  kept_.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int32_t k = order_[i];
+    computePair(by_index_[k], out[k]);
+    kept_.push_back({out[k].distance, k});
+  }
+  std::make_heap(kept_.begin(), kept_.end(), farther);
+  // Candidates: bound <= D (the n-th smallest distance so far); the others are culled now.
+  candidates_.clear();
+  for (std::size_t i = n; i < count; ++i) {
+    const std::int32_t k = order_[i];
+    out[k].distance = bound_[k];
+    out[k].status = DistanceStatus::kCulled;
+    if (bound_[k] <= kept_.front().distance) candidates_.push_back(k);
+  }
+  std::sort(candidates_.begin(), candidates_.end(), by_bound);
+  std::size_t exact = n;
+  for (const std::int32_t k : candidates_) {
+    // Best-first: once the next bound exceeds the current n-th distance, no remaining pair can
+    // enter (their distances are >= their bounds > it); they stay culled.
+    if (bound_[k] > kept_.front().distance) break;
+    computePair(by_index_[k], out[k]);
+    ++exact;
+    const Kept c{out[k].distance, k};
+    if (farther(c, kept_.front())) {
+      std::pop_heap(kept_.begin(), kept_.end(), farther);
+      kept_.back() = c;
+      std::push_heap(kept_.begin(), kept_.end(), farther);
+    }
+  }
+  last_exact_count_ = exact;
+}
+
 void OptimizedDistanceBackend::computeDistances(std::span<const Eigen::Isometry3d> X_WL,
                                                 std::span<PairDistance> out) {
   const PointsSoA p_L{x_L_.data(), y_L_.data(), z_L_.data(), pose_offset_.data(), x_L_.size()};
   transform_(p_L, X_WL.data()->data(), x_W_.data(), y_W_.data(), z_W_.data());  // (2)
 
-  auto separatedOrPenetrating = [](V3 p_a, V3 p_b) {
-    const double d = std::sqrt(norm2(p_b - p_a));
-    return CoreResult{p_a, p_b, d, !(d > kIntersectTol), true};
-  };
   for (const PairRecord& p : pp_)
     write(p, separatedOrPenetrating(point(p.off_a), point(p.off_b)), out[p.out]);
   for (const PairRecord& p : ps_) {

@@ -10,6 +10,13 @@
 ///  - (3)-(5) exact closed forms for point-point, point-segment and segment-segment cores (the
 ///    spheres and capsules of the model), a lean GJK for hulls of 3+ points (AVX2 support search by runtime dispatch), and the penetration
 ///    stage with the reference's conventions when cores intersect.
+///  - the "closest n_p" query culls exactly (computeClosestDistances): a bounding sphere per
+///    volume (centre transformed with the points, in the same pass) gives every pair a certified
+///    lower bound; the n_p pairs of smallest bound are computed first, their largest distance D
+///    caps the n_p-th smallest distance, and the remaining pairs with bound <= D are computed
+///    best-first (increasing bound) until the next bound exceeds the current n_p-th distance.
+///    Every pair not computed has distance >= bound > the n_p-th distance: the n_p set is exactly
+///    the full query's (see culling_test.cpp).
 /// Exact (to the tolerances of ssv_query.hpp) for every swept-sphere pair. Allocation-free after
 /// construction; one instance per thread.
 
@@ -32,6 +39,13 @@ class OptimizedDistanceBackend final : public DistanceBackend {
   std::string_view name() const override { return "optimized"; }
   bool allocationFree() const override { return true; }
   void computeDistances(std::span<const Eigen::Isometry3d> X_WL, std::span<PairDistance> out) override;
+  bool cullsPairs() const override { return true; }
+  void computeClosestDistances(std::span<const Eigen::Isometry3d> X_WL, std::size_t n_p,
+                               std::span<PairDistance> out) override;
+  /// Pairs computed exactly by the last computeClosestDistances (the others were culled).
+  std::size_t lastExactCount() const { return last_exact_count_; }
+  /// Lower-bound margin [m]: covers the rounding of the bound and the exact queries' tolerance.
+  static constexpr double kBoundMargin = 1e-9;
 
   /// Pairs per type, for reports: point-point, point-segment, segment-segment, GJK.
   std::array<std::size_t, 4> pairTypeCounts() const {
@@ -45,6 +59,8 @@ class OptimizedDistanceBackend final : public DistanceBackend {
     std::int32_t n_a, n_b;
     double r_a, r_b;
   };
+  /// One pair by its record (the closed form or GJK its point counts call for).
+  void computePair(const PairRecord& p, PairDistance& out);
   Hull hull(std::int32_t off, std::int32_t n) const {
     return {x_W_.data() + off, y_W_.data() + off, z_W_.data() + off, n};
   }
@@ -56,6 +72,22 @@ class OptimizedDistanceBackend final : public DistanceBackend {
   std::vector<std::int32_t> pose_offset_;    ///< per point: 16 * link
   std::vector<double> x_W_, y_W_, z_W_;      ///< the same in the world frame, per call (2)
   std::vector<PairRecord> pp_, ps_, ss_, hull_;  ///< ps_: a is the point (swapped flagged by n_a)
+  std::vector<PairRecord> by_index_;  ///< the same records, in checked-pair order
+
+  // Culling (computeClosestDistances): per volume a bounding sphere, its centre stored as an
+  // extra SoA point (transformed with the others); per pair the two centres and R_a + R_b.
+  std::vector<std::int32_t> centre_a_, centre_b_;  ///< SoA index of each pair's two centres
+  std::vector<double> reach_;   ///< R_a + R_b + kBoundMargin [m]
+  std::vector<double> bound_;   ///< per call: |c_a - c_b| - reach (a lower bound of d)
+  std::vector<std::int32_t> order_;       ///< pair indices, partitioned by bound each call
+  std::vector<std::int32_t> candidates_;  ///< pairs whose bound does not exclude them
+  struct Kept {
+    double distance;
+    std::int32_t pair;
+  };
+  std::vector<Kept> kept_;  ///< max-heap of the n_p closest so far, by (distance, pair)
+  std::size_t last_exact_count_ = 0;
+
   TransformKernel transform_ = nullptr;
   GjkKernel gjk_ = nullptr;
   EpaStorage epa_;

@@ -104,7 +104,7 @@ CycleMode OptimizedPipeline::step(const CycleInput& in, CycleOutput& out) {
 
   // ---- steps 1-5.
   computeLinkPoses(model_, in.q, X_WL_);
-  distance_->computeDistances(X_WL_, all_pairs_);
+  distance_->computeClosestDistances(X_WL_, n_p_, all_pairs_);  // exact culling where the backend can
   const std::size_t n_pairs =
       selectClosestPairs(model_, all_pairs_, X_WL_, n_p_, std::span<ContactPair>(out.contacts.data(), n_p_));
   out.n_pairs = n_pairs;
