@@ -1,6 +1,8 @@
 // Distance/<backend>: the distance half of one cycle (steps 1-5: forward kinematics, every
 // checked pair's distance, the n_p closest with link-frame contact points) on the standard
 // workload, for every registered distance backend, in one run.
+// Distance/<backend>/closest: the same with the "closest n_p" query (computeClosestDistances),
+// for the backends that cull (for the others it is the full query).
 #include <iostream>
 #include <memory>
 #include <string>
@@ -12,7 +14,7 @@
 
 namespace {
 
-void distanceCycle(benchmark::State& state, const std::string& backend_name) {
+void distanceCycle(benchmark::State& state, const std::string& backend_name, bool closest_query) {
   const sca::bench::BenchContext& ctx = sca::bench::context();
   const sca::Model& model = ctx.model;
   std::unique_ptr<sca::DistanceBackend> backend;
@@ -29,7 +31,8 @@ void distanceCycle(benchmark::State& state, const std::string& backend_name) {
   for (auto _ : state) {
     const Eigen::VectorXd& q = ctx.configurations[k++ % ctx.configurations.size()];
     sca::computeLinkPoses(model, q, X_WL);
-    backend->computeDistances(X_WL, all);
+    if (closest_query) backend->computeClosestDistances(X_WL, closest.size(), all);
+    else backend->computeDistances(X_WL, all);
     const std::size_t n = sca::selectClosestPairs(model, all, X_WL, closest.size(), closest);
     benchmark::DoNotOptimize(n);
     benchmark::ClobberMemory();
@@ -42,7 +45,12 @@ void distanceCycle(benchmark::State& state, const std::string& backend_name) {
 int main(int argc, char** argv) {
   sca::bench::initialize(&argc, argv);
   for (const auto& b : sca::distanceBackends()) {
-    benchmark::RegisterBenchmark(("Distance/" + b.name).c_str(), distanceCycle, b.name)->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("Distance/" + b.name).c_str(), distanceCycle, b.name, false)
+        ->Unit(benchmark::kMicrosecond);
+    const sca::Model& model = sca::bench::context().model;
+    if (sca::makeDistanceBackend(b.name, model)->cullsPairs())
+      benchmark::RegisterBenchmark(("Distance/" + b.name + "/closest").c_str(), distanceCycle, b.name, true)
+          ->Unit(benchmark::kMicrosecond);
   }
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

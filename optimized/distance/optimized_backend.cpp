@@ -54,7 +54,15 @@ OptimizedDistanceBackend::OptimizedDistanceBackend(const Model& model)
     reach[v] = farthest * (1.0 + 1e-12) + vol.radius;
     centre[v] = static_cast<std::int32_t>(x_L_.size());
     push(c, vol.link);
+    VolumeBox box{centre[v], 16 * vol.link, {}, reach[v]};
+    for (int i = 0; i < 3; ++i) box.half[i] = 0.5 * (hi[i] - lo[i]) * (1.0 + 1e-12) + vol.radius;
+    boxes_.push_back(box);
   }
+  // A box refines a pair's bound where it is clearly tighter than the sphere (volume ratio).
+  const auto boxy = [&](VolumeIndex v) {
+    const VolumeBox& b = boxes_[v];
+    return b.half[0] * b.half[1] * b.half[2] < 0.25 * b.reach * b.reach * b.reach;
+  };
   while (x_L_.size() % 4 != 0) push(Eigen::Vector3d::Zero(), 0);  // padding: root pose, point 0
   x_W_.resize(x_L_.size());
   y_W_.resize(x_L_.size());
@@ -70,6 +78,8 @@ OptimizedDistanceBackend::OptimizedDistanceBackend(const Model& model)
     centre_a_.push_back(centre[vp.a]);
     centre_b_.push_back(centre[vp.b]);
     reach_.push_back(reach[vp.a] + reach[vp.b] + kBoundMargin);
+    if (boxy(vp.a)) refinements_.push_back({static_cast<std::int32_t>(k), vp.a, vp.b});
+    if (boxy(vp.b)) refinements_.push_back({static_cast<std::int32_t>(k), vp.b, vp.a});
     if (rec.n_a == 1 && rec.n_b == 1) pp_.push_back(rec);
     else if ((rec.n_a == 1 && rec.n_b == 2) || (rec.n_a == 2 && rec.n_b == 1)) ps_.push_back(rec);
     else if (rec.n_a == 2 && rec.n_b == 2) ss_.push_back(rec);
@@ -141,6 +151,26 @@ void OptimizedDistanceBackend::computeClosestDistances(std::span<const Eigen::Is
     const double bound = std::sqrt(dx * dx + dy * dy + dz * dz) - reach_[k];
     bound_[k] = bound == bound ? bound : -std::numeric_limits<double>::infinity();
   }
+  // Refinement: distance from the other volume's sphere to this volume's box (in the box's link
+  // axes: the columns of its pose), minus the sphere's radius, when positive (the two are then
+  // apart by at least that gap); the larger bound wins.
+  const double* const poses = X_WL.data()->data();
+  for (const BoxRefinement& r : refinements_) {
+    const VolumeBox& box = boxes_[r.box_volume];
+    const VolumeBox& ball = boxes_[r.ball_volume];
+    const double dx = x_W_[ball.centre] - x_W_[box.centre], dy = y_W_[ball.centre] - y_W_[box.centre],
+                 dz = z_W_[ball.centre] - z_W_[box.centre];
+    const double* const X = poses + box.pose_offset;  // column-major rotation: axis i = X[4i .. 4i+2]
+    double outside2 = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const double along = std::abs(X[4 * i] * dx + X[4 * i + 1] * dy + X[4 * i + 2] * dz) - box.half[i];
+      outside2 += along > 0.0 ? along * along : 0.0;
+    }
+    // Only a positive gap bounds the signed distance: a sphere reaching into the box says
+    // nothing about how deep the volumes may interpenetrate (the sphere bound covers that).
+    const double gap = std::sqrt(outside2) - ball.reach - kBoundMargin;
+    if (gap > 0.0 && gap > bound_[r.pair]) bound_[r.pair] = gap;
+  }
   // Seed: the n pairs of smallest bound, exactly (order_ is last call's permutation: nearly
   // partitioned already along a smooth motion).
   const auto by_bound = [this](std::int32_t x, std::int32_t y) { return bound_[x] < bound_[y]; };
@@ -163,11 +193,15 @@ void OptimizedDistanceBackend::computeClosestDistances(std::span<const Eigen::Is
     out[k].status = DistanceStatus::kCulled;
     if (bound_[k] <= kept_.front().distance) candidates_.push_back(k);
   }
-  std::sort(candidates_.begin(), candidates_.end(), by_bound);
+  // Best-first through a min-heap of bounds (only the pairs actually taken are ordered): once
+  // the next bound exceeds the current n-th distance, no remaining pair can enter (their
+  // distances are >= their bounds > it); they stay culled.
+  const auto looser = [this](std::int32_t x, std::int32_t y) { return bound_[x] > bound_[y]; };
+  std::make_heap(candidates_.begin(), candidates_.end(), looser);
   std::size_t exact = n;
-  for (const std::int32_t k : candidates_) {
-    // Best-first: once the next bound exceeds the current n-th distance, no remaining pair can
-    // enter (their distances are >= their bounds > it); they stay culled.
+  for (auto end = candidates_.end(); end != candidates_.begin(); --end) {
+    std::pop_heap(candidates_.begin(), end, looser);
+    const std::int32_t k = *(end - 1);
     if (bound_[k] > kept_.front().distance) break;
     computePair(by_index_[k], out[k]);
     ++exact;

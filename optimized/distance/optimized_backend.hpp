@@ -79,6 +79,21 @@ class OptimizedDistanceBackend final : public DistanceBackend {
   std::vector<std::int32_t> centre_a_, centre_b_;  ///< SoA index of each pair's two centres
   std::vector<double> reach_;   ///< R_a + R_b + kBoundMargin [m]
   std::vector<double> bound_;   ///< per call: |c_a - c_b| - reach (a lower bound of d)
+  /// Per volume, a box about the same centre with its link's axes (half extents grown by the
+  /// radius): for flat or elongated volumes (floor, boxes, capsules) the distance from the other
+  /// volume's sphere to this box is a much tighter bound than the two spheres.
+  struct VolumeBox {
+    std::int32_t centre;       ///< SoA index of the centre
+    std::int32_t pose_offset;  ///< 16 * link
+    double half[3];            ///< half extents along the link's axes, radius included [m]
+    double reach;              ///< bounding-sphere radius R [m]
+  };
+  std::vector<VolumeBox> boxes_;
+  struct BoxRefinement {
+    std::int32_t pair;
+    std::int32_t box_volume, ball_volume;  ///< the volume whose box is used, the other
+  };
+  std::vector<BoxRefinement> refinements_;  ///< per pair and boxy side: one entry
   std::vector<std::int32_t> order_;       ///< pair indices, partitioned by bound each call
   std::vector<std::int32_t> candidates_;  ///< pairs whose bound does not exclude them
   struct Kept {
