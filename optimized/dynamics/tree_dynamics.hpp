@@ -1,0 +1,109 @@
+#pragma once
+/// @file
+/// The optimized dynamics of a fixed-base tree, from the link poses of the cycle (forward
+/// kinematics runs once per cycle, outside): in one pass over the degrees of freedom, leaves
+/// first, the composite-rigid-body algorithm (CRBA) for M(q) (18), its tree-sparse factorization
+/// M = L^T L and the gravity torques g(q) (10), (32).
+///  - Bodies: every link welded to its parent by a fixed joint is merged into the body of the
+///    nearest movable joint above it once, at construction (inertias summed in that body's
+///    frame); links welded to the root carry no degree of freedom and drop out. One world
+///    inertia per movable body per cycle instead of one per link.
+///  - World (absolute) coordinates at the origin O, as reference/dynamics (Featherstone 2008,
+///    Ch. 10): S_i, composite inertias and forces live in one frame; H_ij = S_j^T (I^c_i S_i) for j
+///    on the support path of i (§6.2, Table 6.2).
+///  - Factorization (Featherstone RBDA §6.5, Table 6.3, "LTL"): for k = n-1 ... 0 the row k of H
+///    is complete once every descendant of k has been folded in, which is the CRBA's own order;
+///    so each row is produced and factored in the same step. Rows are stored along the support
+///    path (entry m of row k is column path_k[m]): no fill-in, cost sum of depth^2.
+///  - Gravity: g_i = S_i^T I^c_i a_0 with a_0 = [0; -g_W] (§5.3), from the same composite.
+///  - Projected Jacobians e^T J_x (19), (23) along the support path only: e^T (v_j + w_j x p)
+///    = e . v_j + (p x e) . w_j for S_j = [w_j; v_j].
+/// Every buffer is sized in the constructor; nothing allocates afterwards. One per thread.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "sca/model.hpp"
+
+namespace sca::optimized {
+
+class TreeDynamics {
+ public:
+  explicit TreeDynamics(const Model& model);
+
+  std::int32_t dof() const { return dof_; }
+  /// Support path of a link: its dofs from the nearest movable joint above it to the root
+  /// (bottom-up, descending), empty for a link welded to the root.
+  std::span<const std::int32_t> path(LinkIndex link) const {
+    return {path_.data() + link_path_[link], path_.data() + link_path_[link + 1]};
+  }
+
+  /// CRBA + L^T L + g at the configuration whose link poses are X_WL (one pass).
+  /// @return false when M is not positive definite or a value is not finite.
+  bool update(std::span<const Eigen::Isometry3d> X_WL);
+  /// Factorizes a mass matrix given densely (for other dynamics backends): reads the diagonal
+  /// and the ancestor entries only. @return false when not positive definite or not finite.
+  bool factorize(const Eigen::MatrixXd& M);
+
+  const Eigen::VectorXd& gravity() const { return g_; }
+  double massDiagonal(std::int32_t i) const { return H_[row_[i]]; }
+  /// Writes the full symmetric M(q) of the last update (zeros off the ancestor entries).
+  void massMatrix(Eigen::Ref<Eigen::MatrixXd> M) const;
+
+  /// e^T J_x of the world point p_W on `link` into J[j] for the dofs j on its path (others
+  /// untouched); returns the contact speed e^T J_x q_dot (23).
+  double projectedJacobian(LinkIndex link, const Eigen::Vector3d& p_W, const Eigen::Vector3d& e_W,
+                           const Eigen::VectorXd& qd, Eigen::VectorXd& J) const;
+  /// World-frame point Jacobian J_x (19) of p_W on `link` (columns off the path zeroed).
+  void pointJacobian(LinkIndex link, const Eigen::Vector3d& p_W, Eigen::Ref<Eigen::Matrix3Xd> J_W) const;
+  /// J M^-1 J^T = |L^-T J^T|^2 (25) for J non-zero on the support path of `link` only: the
+  /// back substitution stays on the path; x receives L^-T J^T there (zero elsewhere, untouched).
+  double inverseMass(LinkIndex link, const Eigen::VectorXd& J, Eigen::VectorXd& x) const;
+
+ private:
+  /// Motion subspace S_i = [w; v] in world coordinates at O.
+  struct Motion {
+    Eigen::Vector3d angular, linear;
+  };
+  /// Rigid-body inertia about O in world coordinates (Featherstone Ch. 2): mass, first moment
+  /// h = m c, rotational inertia about O.
+  struct SpatialInertia {
+    double mass;
+    Eigen::Vector3d h;
+    Eigen::Matrix3d I_O;
+  };
+  /// A merged body in its own frame B (the frame of the movable joint's child link).
+  struct Body {
+    LinkIndex link;          ///< the link whose frame is B
+    JointType type;          ///< revolute or prismatic
+    Eigen::Vector3d axis_B;  ///< joint axis in B (= in J)
+    double mass;
+    Eigen::Vector3d p_B_com;
+    Eigen::Matrix3d I_com_B;  ///< about the COM, B's axes
+  };
+  /// Row k entry for column j (j on the path of k, m steps up): row_[k] + m.
+  bool factorRows();
+
+  std::int32_t dof_ = 0;
+  Eigen::Vector3d gravity_W_;
+  std::vector<Body> bodies_;              ///< per dof
+  std::vector<std::int32_t> lambda_;      ///< parent dof, -1 at the root
+  std::vector<std::int32_t> depth_;       ///< path length of dof k (k itself included)
+  std::vector<std::int32_t> row_;         ///< per dof: start of its row in H_ / L_ (+1 entry)
+  std::vector<std::int32_t> row_cols_;    ///< per row entry: the column (dof) it stands for
+  std::vector<std::int32_t> link_path_;   ///< per link (+1): range in path_
+  std::vector<std::int32_t> path_;
+
+  // Per cycle.
+  std::vector<Motion> S_;
+  std::vector<SpatialInertia> I_comp_;
+  std::vector<double> H_;  ///< rows of M along the support paths
+  std::vector<double> L_;  ///< the same rows of L (M = L^T L)
+  Eigen::VectorXd g_;
+};
+
+}  // namespace sca::optimized
