@@ -17,36 +17,20 @@ namespace {
 constexpr double kImmovableInverseMass = 1e-12;
 }  // namespace
 
-OptimizedPipeline::OptimizedPipeline(const Model& model, const PipelineOptions& options) : model_(model), frame_(model) {
+OptimizedPipeline::OptimizedPipeline(const Model& model, const PipelineOptions& options)
+    : model_(model), tree_(model_), frame_(model) {
   // Empty backend names mean this implementation's defaults (pipeline.hpp, resolveOptions).
   PipelineOptions resolved = options;
   resolved.implementation = "optimized";
   resolved = resolveOptions(resolved);
   distance_ = makeDistanceBackend(resolved.distance_backend, model_);
-  dynamics_ = makeDynamicsBackend(resolved.dynamics_backend, model_);
+  if (resolved.dynamics_backend != "optimized") dynamics_ = makeDynamicsBackend(resolved.dynamics_backend, model_);
   n_p_ = frame_.pairCapacity();
   const Kinematics& kin = model_.kinematics;
   const Eigen::Index n = model_.dof();
-
-  // Tree structure in dof terms: the nearest movable joint at or above each link, the parent dof
-  // lambda(i), and each link's support path (bottom-up). Parents precede children (model.hpp).
-  std::vector<std::int32_t> dof_above(kin.links.size(), -1);
-  for (std::size_t l = 1; l < kin.links.size(); ++l) {
-    const Joint& j = kin.joints[kin.links[l].parent_joint];
-    dof_above[l] = j.q_index != kNoIndex ? j.q_index : dof_above[j.parent_link];
-  }
-  lambda_.assign(static_cast<std::size_t>(n), -1);
-  for (Eigen::Index i = 0; i < n; ++i) lambda_[i] = dof_above[kin.joints[kin.joint_of_dof[i]].parent_link];
-  path_offset_.assign(kin.links.size() + 1, 0);
-  for (std::size_t l = 0; l < kin.links.size(); ++l) {
-    path_offset_[l] = static_cast<std::int32_t>(path_.size());
-    for (std::int32_t i = dof_above[l]; i != -1; i = lambda_[i]) path_.push_back(i);
-  }
-  path_offset_[kin.links.size()] = static_cast<std::int32_t>(path_.size());
-
   X_WL_.assign(kin.links.size(), Eigen::Isometry3d::Identity());
   all_pairs_.assign(model_.checked_pairs.size(), PairDistance{});
-  M_ = L_ = Eigen::MatrixXd::Zero(n, n);
+  M_ = Eigen::MatrixXd::Zero(n, n);
   g_ = Eigen::VectorXd::Zero(n);
   J_x_a_ = J_x_b_ = Eigen::Matrix3Xd::Zero(3, n);
   J_a_ = J_b_ = x_a_ = x_b_ = tau_coll_ = Eigen::VectorXd::Zero(n);
@@ -56,46 +40,6 @@ OptimizedPipeline::OptimizedPipeline(const Model& model, const PipelineOptions& 
 CycleOutput OptimizedPipeline::makeOutput() const { return frame_.makeOutput(); }
 
 void OptimizedPipeline::reset() { frame_.reset(); }
-
-bool OptimizedPipeline::factorize() {
-  // Featherstone RBDA Table 6.3 (LTL): for k = n-1 ... 0, L_kk = sqrt(H_kk), L_ki = H_ki / L_kk
-  // for the ancestors i of k, then H_ij -= L_ki L_kj for the ancestors j of i (i included).
-  // Only ancestor entries are read or written: the branch-induced sparsity of M is kept exactly.
-  const auto n = static_cast<std::int32_t>(model_.dof());
-  for (std::int32_t k = 0; k < n; ++k) {
-    L_(k, k) = M_(k, k);
-    for (std::int32_t i = lambda_[k]; i != -1; i = lambda_[i]) L_(k, i) = M_(k, i);
-  }
-  for (std::int32_t k = n - 1; k >= 0; --k) {
-    const double h_kk = L_(k, k);
-    if (!(h_kk > 0.0) || !std::isfinite(h_kk)) return false;
-    const double l_kk = std::sqrt(h_kk);
-    L_(k, k) = l_kk;
-    for (std::int32_t i = lambda_[k]; i != -1; i = lambda_[i]) L_(k, i) /= l_kk;
-    for (std::int32_t i = lambda_[k]; i != -1; i = lambda_[i]) {
-      const double l_ki = L_(k, i);
-      for (std::int32_t j = i; j != -1; j = lambda_[j]) L_(i, j) -= l_ki * L_(k, j);
-    }
-  }
-  return true;
-}
-
-double OptimizedPipeline::inverseMass(LinkIndex link, const Eigen::VectorXd& J, Eigen::VectorXd& x) const {
-  // Back substitution L^T x = J^T along the path (descendants before ancestors): row j of L^T
-  // holds L_jj and L_ij for the descendants i of j, so entries off the path stay 0.     (25)
-  const std::int32_t* const begin = pathBegin(link);
-  const std::int32_t* const end = pathEnd(link);
-  for (const std::int32_t* p = begin; p != end; ++p) x[*p] = J[*p];
-  double sum = 0.0;
-  for (const std::int32_t* p = begin; p != end; ++p) {
-    const std::int32_t i = *p;
-    const double x_i = x[i] / L_(i, i);
-    x[i] = x_i;
-    sum += x_i * x_i;
-    for (const std::int32_t* q = p + 1; q != end; ++q) x[*q] -= L_(i, *q) * x_i;
-  }
-  return sum;
-}
 
 CycleMode OptimizedPipeline::step(const CycleInput& in, CycleOutput& out) {
   const AvoidanceParameters& p = model_.params;
@@ -109,13 +53,20 @@ CycleMode OptimizedPipeline::step(const CycleInput& in, CycleOutput& out) {
       selectClosestPairs(model_, all_pairs_, X_WL_, n_p_, std::span<ContactPair>(out.contacts.data(), n_p_));
   out.n_pairs = n_pairs;
 
-  // ---- step 7: M, g; M = L^T L (tree-sparse).
-  dynamics_->setConfiguration(in.q);
-  dynamics_->massMatrix(M_);
-  dynamics_->gravityTorques(g_);
+  // ---- step 7: M, g and M = L^T L (tree-sparse), in one pass on this cycle's link poses.
+  bool dynamics_ok = true;
+  if (dynamics_ == nullptr) {
+    dynamics_ok = tree_.update(X_WL_);
+    g_ = tree_.gravity();
+    for (Eigen::Index i = 0; i < g_.size(); ++i) M_(i, i) = tree_.massDiagonal(static_cast<std::int32_t>(i));
+  } else {
+    dynamics_->setConfiguration(in.q);
+    dynamics_->massMatrix(M_);
+    dynamics_->gravityTorques(g_);
+    dynamics_ok = M_.allFinite() && g_.allFinite() && tree_.factorize(M_);
+  }
   frame_.rememberGravity(g_);
-  if (!M_.allFinite() || !g_.allFinite()) return frame_.engageBrakes(StopReason::kNumericalFailure, out);
-  if (!factorize()) return frame_.engageBrakes(StopReason::kNumericalFailure, out);
+  if (!dynamics_ok) return frame_.engageBrakes(StopReason::kNumericalFailure, out);
 
   // ---- steps 6, 8, 9, 12 per pair, over the support paths.
   StopReason stop = StopReason::kNone;
@@ -138,23 +89,27 @@ CycleMode OptimizedPipeline::step(const CycleInput& in, CycleOutput& out) {
     const Field field{p.d_start, std::min(model_.volumes[c.volume_a].F_max, model_.volumes[c.volume_b].F_max)};
 
     // (19), (23): J_i = e^T J_x,i and d_dot_i on the path of link a; likewise for b.
-    dynamics_->pointJacobian(c.link_a, c.p_La_a, J_x_a_);
-    dynamics_->pointJacobian(c.link_b, c.p_Lb_b, J_x_b_);
     double d_dot_a = 0.0, d_dot_b = 0.0;
-    for (const std::int32_t* q = pathBegin(c.link_a); q != pathEnd(c.link_a); ++q) {
-      J_a_[*q] = J_x_a_.col(*q).dot(e);
-      d_dot_a += J_a_[*q] * in.qd[*q];
-    }
-    for (const std::int32_t* q = pathBegin(c.link_b); q != pathEnd(c.link_b); ++q) {
-      J_b_[*q] = J_x_b_.col(*q).dot(e);
-      d_dot_b += J_b_[*q] * in.qd[*q];
+    if (dynamics_ == nullptr) {
+      d_dot_a = tree_.projectedJacobian(c.link_a, c.world.p_W_a, e, in.qd, J_a_);
+      d_dot_b = tree_.projectedJacobian(c.link_b, c.world.p_W_b, e, in.qd, J_b_);
+    } else {
+      dynamics_->pointJacobian(c.link_a, c.p_La_a, J_x_a_);
+      dynamics_->pointJacobian(c.link_b, c.p_Lb_b, J_x_b_);
+      for (const std::int32_t* q = pathBegin(c.link_a); q != pathEnd(c.link_a); ++q) {
+        J_a_[*q] = J_x_a_.col(*q).dot(e);
+        d_dot_a += J_a_[*q] * in.qd[*q];
+      }
+      for (const std::int32_t* q = pathBegin(c.link_b); q != pathEnd(c.link_b); ++q) {
+        J_b_[*q] = J_x_b_.col(*q).dot(e);
+        d_dot_b += J_b_[*q] * in.qd[*q];
+      }
     }
     r.d_dot_a = d_dot_a;
     r.d_dot_b = d_dot_b;
-
     // (25) through the tree-sparse factor; immovable points as in the reference.
-    const double inv_m_a = immovableIfTiny(inverseMass(c.link_a, J_a_, x_a_));
-    const double inv_m_b = immovableIfTiny(inverseMass(c.link_b, J_b_, x_b_));
+    const double inv_m_a = immovableIfTiny(tree_.inverseMass(c.link_a, J_a_, x_a_));
+    const double inv_m_b = immovableIfTiny(tree_.inverseMass(c.link_b, J_b_, x_b_));
     r.reflected_mass_a = inv_m_a > 0.0 ? 1.0 / inv_m_a : 0.0;
     r.reflected_mass_b = inv_m_b > 0.0 ? 1.0 / inv_m_b : 0.0;
     double inv_m_ab = 0.0;  // (17) drops J_i M^-1 J_j^T; the coupled variant keeps it
@@ -197,8 +152,8 @@ CycleMode OptimizedPipeline::step(const CycleInput& in, CycleOutput& out) {
 namespace {
 const detail::PipelineRegistry::Registrar kReg{
     "optimized",
-    "reference semantics; tree-sparse M = L^T L, support-path Jacobians and solves (25), fixed buffers; "
-    "distance and dynamics backends by name",
+    "reference semantics; exact culling of the distance pairs, own one-pass dynamics (merged bodies, CRBA + "
+    "L^T L + g), support-path Jacobians and solves (25), fixed buffers; backends by name",
     [](const Model& m, const PipelineOptions& o) -> std::unique_ptr<Pipeline> {
       return std::make_unique<OptimizedPipeline>(m, o);
     }};

@@ -11,7 +11,9 @@
 ///    support path of the contact link, L^-T J^T is too, so each solve costs depth^2, not n^2;
 ///  - e^T J_x (23), d_dot (23) and the torque update (29) over the support paths only;
 ///  - every buffer sized in the constructor (fixed capacity), nothing allocated in step().
-/// Dynamics (M, g, point Jacobians) by the backend named in the options (default "reference").
+/// Dynamics: by default its own (optimized/dynamics/tree_dynamics.hpp: merged bodies, CRBA +
+/// L^T L + g in one pass on the cycle's link poses, Jacobians along the support paths), so the
+/// cycle calls no reference code; another dynamics backend by name for comparisons.
 /// Internal header: the public interface is sca::Pipeline.
 
 #include <cstdint>
@@ -26,6 +28,7 @@
 #include "sca/model.hpp"
 #include "sca/cycle_frame.hpp"
 #include "sca/pipeline.hpp"
+#include "optimized/dynamics/tree_dynamics.hpp"
 
 namespace sca::optimized {
 
@@ -40,29 +43,22 @@ class OptimizedPipeline final : public Pipeline {
   void reset() override;
 
  private:
-  /// M = L^T L in place on the lower triangle of L_ (ancestor entries only). False if M is not
-  /// positive definite.
-  bool factorize();
-  /// x = L^-T J^T on the support path of `link` (x is zero elsewhere and stays so); returns
-  /// |x|^2 = J M^-1 J^T.
-  double inverseMass(LinkIndex link, const Eigen::VectorXd& J, Eigen::VectorXd& x) const;
   /// Support path of a link: its dofs from the nearest movable joint up to the root.
-  const std::int32_t* pathBegin(LinkIndex link) const { return path_.data() + path_offset_[link]; }
-  const std::int32_t* pathEnd(LinkIndex link) const { return path_.data() + path_offset_[link + 1]; }
+  const std::int32_t* pathBegin(LinkIndex link) const { return tree_.path(link).data(); }
+  const std::int32_t* pathEnd(LinkIndex link) const { return tree_.path(link).data() + tree_.path(link).size(); }
 
   Model model_;
   std::unique_ptr<DistanceBackend> distance_;
+  /// Null with the default dynamics ("optimized"): TreeDynamics runs on the cycle's link poses.
+  /// Another backend by name: M and g from it, factorized by TreeDynamics::factorize.
   std::unique_ptr<DynamicsBackend> dynamics_;
+  TreeDynamics tree_;
   std::size_t n_p_ = 0;
-
-  std::vector<std::int32_t> lambda_;       ///< parent dof on the support path, -1 at the root
-  std::vector<std::int32_t> path_offset_;  ///< per link (+1): range in path_
-  std::vector<std::int32_t> path_;         ///< support paths, each bottom-up (descending dofs)
 
   // Workspace, sized once.
   std::vector<Eigen::Isometry3d> X_WL_;
   std::vector<PairDistance> all_pairs_;
-  Eigen::MatrixXd M_, L_;
+  Eigen::MatrixXd M_;  ///< with the own dynamics only its diagonal is written (all CycleFrame reads)
   Eigen::VectorXd g_;
   Eigen::Matrix3Xd J_x_a_, J_x_b_;
   Eigen::VectorXd J_a_, J_b_;  ///< e^T J_x on the support paths, zero elsewhere between pairs
