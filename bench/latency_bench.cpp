@@ -1,0 +1,167 @@
+// Latency distribution of the control cycle (issue 11): for every registered pipeline
+// implementation, N consecutive cycles (default 100,000) along the workload's entangling motion
+// sampled at the model's cycle period (bench/support/trajectory.hpp), each cycle timed on its own
+// with steady_clock; then the same with the caches flushed before every cycle (a write over a
+// buffer larger than the last-level cache: a cold worst case; default 10,000 cycles, since each
+// flush costs about a millisecond). Prints p50 / p99 / p99.9 / max and writes JSON with the
+// percentiles and a log-spaced histogram; scripts/latency_report.py turns it into
+// results/latency.md and results/latency.png.
+//
+//   latency_bench [--sca_model=PATH] [--latency_cycles=N] [--latency_flush_cycles=N]
+//                 [--latency_flush_bytes=B] [--latency_out=FILE.json] [--latency_filter=SUBSTRING]
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sca/pipeline.hpp"
+#include "support/bench_common.hpp"
+#include "support/trajectory.hpp"
+
+namespace {
+
+struct Run {
+  std::string implementation;
+  bool flushed = false;
+  std::size_t cycles = 0;
+  double p50 = 0, p90 = 0, p99 = 0, p999 = 0, max = 0, mean = 0;  // [ns]
+  std::vector<std::size_t> histogram;  // log-spaced bins, see kBin*
+  std::size_t brakes = 0, max_force = 0;
+};
+
+constexpr double kBinLow = 100.0;    // [ns]
+constexpr double kBinHigh = 1e7;     // [ns]
+constexpr int kBins = 250;
+
+int binOf(double ns) {
+  const double x = std::log(std::max(ns, kBinLow) / kBinLow) / std::log(kBinHigh / kBinLow);
+  return std::min(kBins - 1, static_cast<int>(x * kBins));
+}
+
+double percentile(std::vector<double>& sorted, double p) {
+  const auto k = static_cast<std::size_t>(std::ceil(p * static_cast<double>(sorted.size()))) - 1;
+  return sorted[std::min(k, sorted.size() - 1)];
+}
+
+Run measure(const sca::Model& model, const std::string& implementation, std::size_t cycles, bool flush,
+            std::vector<unsigned char>& flush_buffer) {
+  sca::PipelineOptions options;
+  options.implementation = implementation;
+  const auto pipeline = sca::makePipeline(model, options);
+  sca::CycleOutput out = pipeline->makeOutput();
+  const sca::bench::EntanglingTrajectory trajectory(model);
+  sca::CycleInput in{Eigen::VectorXd::Zero(model.dof()), Eigen::VectorXd::Zero(model.dof()), {}};
+  std::vector<double> ns(cycles);
+  Run run;
+  run.implementation = implementation;
+  run.flushed = flush;
+  run.cycles = cycles;
+  const double period = model.params.cycle_period;
+  // Warm-up: one trajectory second, untimed.
+  for (std::size_t k = 0; k < 1000; ++k) {
+    trajectory.sample(static_cast<double>(k) * period, in.q, in.qd);
+    pipeline->step(in, out);
+  }
+  pipeline->reset();
+  unsigned char sink = 0;
+  for (std::size_t k = 0; k < cycles; ++k) {
+    trajectory.sample(static_cast<double>(k) * period, in.q, in.qd);
+    if (flush) {
+      for (std::size_t b = 0; b < flush_buffer.size(); b += 64) flush_buffer[b] = static_cast<unsigned char>(k + b);
+      sink ^= flush_buffer[k % flush_buffer.size()];
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const sca::CycleMode mode = pipeline->step(in, out);
+    const auto t1 = std::chrono::steady_clock::now();
+    ns[k] = std::chrono::duration<double, std::nano>(t1 - t0).count();
+    if (mode == sca::CycleMode::kBrakesEngaged) {
+      ++run.brakes;
+      pipeline->reset();  // keep measuring the full cycle (a latched brake would short-cut it)
+    }
+    run.max_force += mode == sca::CycleMode::kMaxForce;
+  }
+  benchmark::DoNotOptimize(sink);
+  run.histogram.assign(kBins, 0);
+  double sum = 0;
+  for (const double v : ns) {
+    ++run.histogram[binOf(v)];
+    sum += v;
+  }
+  std::sort(ns.begin(), ns.end());
+  run.p50 = percentile(ns, 0.5);
+  run.p90 = percentile(ns, 0.9);
+  run.p99 = percentile(ns, 0.99);
+  run.p999 = percentile(ns, 0.999);
+  run.max = ns.back();
+  run.mean = sum / static_cast<double>(ns.size());
+  return run;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::size_t cycles = 100'000, flush_cycles = 10'000, flush_bytes = 64u << 20;
+  std::string out_path, filter;
+  int kept = 1;
+  for (int i = 1; i < argc; ++i) {
+    const char* a = argv[i];
+    auto value = [&](const char* key) -> const char* {
+      const std::size_t n = std::strlen(key);
+      return std::strncmp(a, key, n) == 0 ? a + n : nullptr;
+    };
+    if (const char* v = value("--latency_cycles=")) cycles = std::strtoul(v, nullptr, 10);
+    else if (const char* v = value("--latency_flush_cycles=")) flush_cycles = std::strtoul(v, nullptr, 10);
+    else if (const char* v = value("--latency_flush_bytes=")) flush_bytes = std::strtoul(v, nullptr, 10);
+    else if (const char* v = value("--latency_out=")) out_path = v;
+    else if (const char* v = value("--latency_filter=")) filter = v;
+    else argv[kept++] = argv[i];
+  }
+  argc = kept;
+  if (cycles == 0) {
+    std::cerr << argv[0] << ": --latency_cycles needs a positive number\n";
+    return 2;
+  }
+  const sca::bench::BenchContext& ctx = sca::bench::initialize(&argc, argv);
+  std::vector<unsigned char> flush_buffer(std::max<std::size_t>(flush_bytes, 64));
+  std::vector<Run> runs;
+  for (const bool flush : {false, true}) {
+    const std::size_t n = flush ? flush_cycles : cycles;
+    if (n == 0) continue;
+    for (const auto& p : sca::pipelineImplementations()) {
+      if (!filter.empty() && p.name.find(filter) == std::string::npos) continue;
+      runs.push_back(measure(ctx.model, p.name, n, flush, flush_buffer));
+      const Run& r = runs.back();
+      std::printf("%-18s %-9s %7zu cycles  p50 %8.0f ns  p99 %8.0f ns  p99.9 %8.0f ns  max %9.0f ns  (brakes %zu)\n",
+                  r.implementation.c_str(), r.flushed ? "flushed" : "warm", r.cycles, r.p50, r.p99, r.p999, r.max,
+                  r.brakes);
+      std::fflush(stdout);
+    }
+  }
+  if (!out_path.empty()) {
+    std::ofstream f(out_path);
+    f << "{\n  \"model\": \"" << ctx.model.name << "\", \"model_path\": \"" << ctx.model_path << "\",\n"
+      << "  \"checked_pairs\": " << ctx.model.checked_pairs.size() << ", \"dof\": " << ctx.model.dof()
+      << ", \"cycle_period_s\": " << ctx.model.params.cycle_period << ", \"flush_bytes\": " << flush_buffer.size()
+      << ",\n  \"histogram\": {\"low_ns\": " << kBinLow << ", \"high_ns\": " << kBinHigh << ", \"bins\": " << kBins
+      << ", \"spacing\": \"log\"},\n  \"runs\": [\n";
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const Run& r = runs[i];
+      f << "    {\"implementation\": \"" << r.implementation << "\", \"flushed\": " << (r.flushed ? "true" : "false")
+        << ", \"cycles\": " << r.cycles << ", \"p50_ns\": " << r.p50 << ", \"p90_ns\": " << r.p90
+        << ", \"p99_ns\": " << r.p99 << ", \"p999_ns\": " << r.p999 << ", \"max_ns\": " << r.max
+        << ", \"mean_ns\": " << r.mean << ", \"brakes\": " << r.brakes << ", \"max_force\": " << r.max_force
+        << ", \"histogram\": [";
+      for (int b = 0; b < kBins; ++b) f << (b ? "," : "") << r.histogram[b];
+      f << "]}" << (i + 1 < runs.size() ? "," : "") << "\n";
+    }
+    f << "  ]\n}\n";
+  }
+  return 0;
+}

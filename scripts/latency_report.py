@@ -1,0 +1,83 @@
+#!/usr/bin/env python3
+"""results/latency.md and results/latency.png from latency_bench's JSON.
+
+usage: latency_report.py LATENCY.json --md OUT.md --png OUT.png [--command "..."] [--taskset "..."]
+"""
+import argparse
+import json
+import math
+import platform
+import subprocess
+
+
+def cpu_model():
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("json_file")
+    ap.add_argument("--md", required=True)
+    ap.add_argument("--png", required=True)
+    ap.add_argument("--command", default="")
+    args = ap.parse_args()
+    with open(args.json_file) as f:
+        data = json.load(f)
+    runs = data["runs"]
+    ref = {r["flushed"]: r for r in runs if r["implementation"] == "reference"}
+    us = lambda ns: f"{ns / 1000.0:.2f}"
+    lines = [f"# Cycle latency: {data['model']} ({data['checked_pairs']} checked pairs, {data['dof']} DoF)", ""]
+    lines.append(f"Consecutive cycles along the workload's entangling motion at {data['cycle_period_s'] * 1000:g} ms "
+                 "(bench/support/trajectory.hpp), each cycle timed on its own (steady_clock). \"flushed\": a write "
+                 f"over {data['flush_bytes'] >> 20} MiB before every cycle (caches cold).")
+    lines.append("")
+    lines.append("| implementation | caches | cycles | p50 µs | p99 µs | p99.9 µs | max µs | mean µs | p50 ratio to reference | cycles with brakes |")
+    lines.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+    for r in runs:
+        base = ref.get(r["flushed"])
+        ratio = f"{base['p50_ns'] / r['p50_ns']:.2f}x" if base else "–"
+        lines.append(f"| {r['implementation']} | {'flushed' if r['flushed'] else 'warm'} | {r['cycles']:,} | {us(r['p50_ns'])} | "
+                     f"{us(r['p99_ns'])} | {us(r['p999_ns'])} | {us(r['max_ns'])} | {us(r['mean_ns'])} | {ratio} | {r['brakes']:,} |")
+    lines.append("")
+    lines.append(f"Machine: {cpu_model()}, {platform.system()} {platform.release()}, load average "
+                 f"{', '.join(f'{x:.2f}' for x in __import__('os').getloadavg())} at the end of the run.")
+    if args.command:
+        lines.append("")
+        lines.append(f"Command: `{args.command}`")
+    with open(args.md, "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    h = data["histogram"]
+    lo, hi, bins = h["low_ns"], h["high_ns"], h["bins"]
+    edges = [lo * (hi / lo) ** (k / bins) / 1000.0 for k in range(bins + 1)]
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.5), sharey=True)
+    for ax, flushed in zip(axes, [False, True]):
+        for r in runs:
+            if r["flushed"] != flushed:
+                continue
+            total = sum(r["histogram"]) or 1
+            ax.stairs([c / total for c in r["histogram"]], edges, label=f"{r['implementation']} (p50 {us(r['p50_ns'])} µs)")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("cycle time [µs]")
+        ax.set_title(f"{data['model']}: {'caches flushed' if flushed else 'warm'}")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+    axes[0].set_ylabel("fraction of cycles")
+    fig.tight_layout()
+    fig.savefig(args.png, dpi=110)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
