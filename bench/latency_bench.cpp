@@ -9,6 +9,7 @@
 //
 //   latency_bench [--sca_model=PATH] [--latency_cycles=N] [--latency_flush_cycles=N]
 //                 [--latency_flush_bytes=B] [--latency_out=FILE.json] [--latency_filter=SUBSTRING]
+//                 [--latency_cpu=K]   (pin the cycle thread to CPU K)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -18,6 +19,8 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <pthread.h>
+#include <sched.h>
 #include <string>
 #include <vector>
 
@@ -109,6 +112,7 @@ Run measure(const sca::Model& model, const std::string& implementation, std::siz
 int main(int argc, char** argv) {
   std::size_t cycles = 100'000, flush_cycles = 10'000, flush_bytes = 64u << 20;
   std::string out_path, filter;
+  int cpu = -1;
   int kept = 1;
   for (int i = 1; i < argc; ++i) {
     const char* a = argv[i];
@@ -121,12 +125,20 @@ int main(int argc, char** argv) {
     else if (const char* v = value("--latency_flush_bytes=")) flush_bytes = std::strtoul(v, nullptr, 10);
     else if (const char* v = value("--latency_out=")) out_path = v;
     else if (const char* v = value("--latency_filter=")) filter = v;
+    else if (const char* v = value("--latency_cpu=")) cpu = std::atoi(v);
     else argv[kept++] = argv[i];
   }
   argc = kept;
   if (cycles == 0) {
     std::cerr << argv[0] << ": --latency_cycles needs a positive number\n";
     return 2;
+  }
+  if (cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(cpu, &set);
+    if (pthread_setaffinity_np(pthread_self(), sizeof(set), &set) != 0)
+      std::cerr << argv[0] << ": cannot pin to CPU " << cpu << " (running unpinned)\n";
   }
   const sca::bench::BenchContext& ctx = sca::bench::initialize(&argc, argv);
   std::vector<unsigned char> flush_buffer(std::max<std::size_t>(flush_bytes, 64));

@@ -2,6 +2,11 @@
 # make bench: run the benchmark executables on the bundled Justin-like model, record the JSON
 # and a markdown table per executable under results/, and print the tables.
 #   usage: scripts/run-bench.sh [BUILD_DIR]   (env: REPS=10, MIN_TIME=0.2, FILTER=regex)
+# Then the latency distribution (latency_bench: results/latency.{json,md,png}; env LATENCY_CYCLES,
+# LATENCY_FLUSH_CYCLES) and the growth with the number of pairs (growth_bench:
+# results/growth.{json,md,png}; env GROWTH_REPS=5). latency_bench pins its cycle thread to CPU
+# BENCH_CPU (default 0); the 2-core pipeline pins its worker to another allowed CPU (no taskset:
+# it would confine both threads to one core).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build/release}
@@ -22,3 +27,23 @@ for exe in distance_bench dynamics_bench cycle_bench; do
   cat "results/$name.md"
   echo
 done
+
+py=$(command -v /usr/bin/python3 || command -v python3)  # Debian's python3-matplotlib
+if [ -x "$build/bin/latency_bench" ]; then
+  cmd="$build/bin/latency_bench --latency_cpu=${BENCH_CPU:-0} --latency_cycles=${LATENCY_CYCLES:-100000} --latency_flush_cycles=${LATENCY_FLUSH_CYCLES:-10000} --latency_out=results/latency.json"
+  echo "== $cmd"
+  $cmd
+  "$py" scripts/latency_report.py results/latency.json --md results/latency.md --png results/latency.png --command "$cmd"
+  echo
+  cat results/latency.md
+  echo
+fi
+if [ -x "$build/bin/growth_bench" ]; then
+  cmd="$build/bin/growth_bench --benchmark_repetitions=${GROWTH_REPS:-5} --benchmark_min_time=$min_time --benchmark_report_aggregates_only=true --benchmark_out=results/growth.json --benchmark_out_format=json"
+  echo "== $cmd"
+  $cmd > /dev/null
+  "$py" scripts/growth_report.py results/growth.json --md results/growth.md --png results/growth.png --command "$cmd"
+  echo
+  cat results/growth.md
+  echo
+fi
