@@ -36,9 +36,14 @@ std::vector<BackendInfo> dynamicsBackends() { return listOf<detail::DynamicsRegi
 
 PipelineOptions resolveOptions(const PipelineOptions& options) {
   PipelineOptions resolved = options;
+  // An implementation's own backend: the one of its name, else of its name up to the first '-'
+  // (a variant such as "optimized-2core" uses the "optimized" backends).
+  const std::string family = options.implementation.substr(0, options.implementation.find('-'));
   auto own = [&](const std::vector<BackendInfo>& known) {
     for (const auto& b : known)
       if (b.name == options.implementation) return options.implementation;
+    for (const auto& b : known)
+      if (b.name == family) return family;
     return std::string("reference");
   };
   if (resolved.distance_backend.empty()) resolved.distance_backend = own(distanceBackends());

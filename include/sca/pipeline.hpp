@@ -91,9 +91,10 @@ struct CycleOutput {
 };
 
 struct PipelineOptions {
-  std::string implementation = "reference";  ///< "reference" or "optimized"
+  std::string implementation = "reference";  ///< "reference", "optimized", "optimized-2core"
   /// Empty: the implementation's own backend where one of that name exists ("optimized" ->
-  /// the "optimized" distance backend), else "reference". See resolveOptions().
+  /// the "optimized" distance backend; a variant "optimized-2core" -> that of "optimized"), else
+  /// "reference". See resolveOptions().
   std::string distance_backend;
   std::string dynamics_backend;  ///< empty: as distance_backend, among the dynamics backends
 };

@@ -17,7 +17,7 @@ namespace {
 constexpr double kImmovableInverseMass = 1e-12;
 }  // namespace
 
-OptimizedPipeline::OptimizedPipeline(const Model& model, const PipelineOptions& options)
+OptimizedPipeline::OptimizedPipeline(const Model& model, const PipelineOptions& options, bool two_core)
     : model_(model), tree_(model_), frame_(model) {
   // Empty backend names mean this implementation's defaults (pipeline.hpp, resolveOptions).
   PipelineOptions resolved = options;
@@ -35,6 +35,15 @@ OptimizedPipeline::OptimizedPipeline(const Model& model, const PipelineOptions& 
   J_x_a_ = J_x_b_ = Eigen::Matrix3Xd::Zero(3, n);
   J_a_ = J_b_ = x_a_ = x_b_ = tau_coll_ = Eigen::VectorXd::Zero(n);
   stamp_.assign(static_cast<std::size_t>(n), 0);
+  if (two_core && dynamics_ == nullptr) worker_ = std::make_unique<DynamicsWorker>([this] { ownDynamics(); });
+}
+
+OptimizedPipeline::~OptimizedPipeline() = default;  // worker_ is destroyed (joined) before what it touches
+
+void OptimizedPipeline::ownDynamics() {
+  dynamics_ok_ = tree_.update(X_WL_);
+  g_ = tree_.gravity();
+  for (Eigen::Index i = 0; i < g_.size(); ++i) M_(i, i) = tree_.massDiagonal(static_cast<std::int32_t>(i));
 }
 
 CycleOutput OptimizedPipeline::makeOutput() const { return frame_.makeOutput(); }
@@ -46,25 +55,28 @@ CycleMode OptimizedPipeline::step(const CycleInput& in, CycleOutput& out) {
   // ---- validate inputs (sizes, then finiteness): CycleFrame, shared by every pipeline.
   if (!frame_.beginCycle(in, out)) return out.mode;
 
-  // ---- steps 1-5.
+  // ---- step 1, then the two halves: the dynamics (step 7) needs only the link poses, so on two
+  // cores it runs on the worker while this thread computes steps 2-5.
   computeLinkPoses(model_, in.q, X_WL_);
+  if (worker_) worker_->start();
+  else if (dynamics_ == nullptr) ownDynamics();
+
+  // ---- steps 2-5.
   distance_->computeClosestDistances(X_WL_, n_p_, all_pairs_);  // exact culling where the backend can
   const std::size_t n_pairs =
       selectClosestPairs(model_, all_pairs_, X_WL_, n_p_, std::span<ContactPair>(out.contacts.data(), n_p_));
   out.n_pairs = n_pairs;
 
   // ---- step 7: M, g and M = L^T L (tree-sparse), in one pass on this cycle's link poses.
-  bool dynamics_ok = true;
-  if (dynamics_ == nullptr) {
-    dynamics_ok = tree_.update(X_WL_);
-    g_ = tree_.gravity();
-    for (Eigen::Index i = 0; i < g_.size(); ++i) M_(i, i) = tree_.massDiagonal(static_cast<std::int32_t>(i));
-  } else {
+  if (worker_) {
+    worker_->wait();
+  } else if (dynamics_ != nullptr) {
     dynamics_->setConfiguration(in.q);
     dynamics_->massMatrix(M_);
     dynamics_->gravityTorques(g_);
-    dynamics_ok = M_.allFinite() && g_.allFinite() && tree_.factorize(M_);
+    dynamics_ok_ = M_.allFinite() && g_.allFinite() && tree_.factorize(M_);
   }
+  const bool dynamics_ok = dynamics_ok_;
   frame_.rememberGravity(g_);
   if (!dynamics_ok) return frame_.engageBrakes(StopReason::kNumericalFailure, out);
 
@@ -156,6 +168,13 @@ const detail::PipelineRegistry::Registrar kReg{
     "L^T L + g), support-path Jacobians and solves (25), fixed buffers; backends by name",
     [](const Model& m, const PipelineOptions& o) -> std::unique_ptr<Pipeline> {
       return std::make_unique<OptimizedPipeline>(m, o);
+    }};
+const detail::PipelineRegistry::Registrar kReg2{
+    "optimized-2core",
+    "\"optimized\" on two cores: the dynamics on a pinned worker thread while the distance half runs "
+    "(wait-free hand-off, no lock, no allocation)",
+    [](const Model& m, const PipelineOptions& o) -> std::unique_ptr<Pipeline> {
+      return std::make_unique<OptimizedPipeline>(m, o, true);
     }};
 }  // namespace
 

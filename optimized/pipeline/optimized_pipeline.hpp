@@ -29,20 +29,28 @@
 #include "sca/cycle_frame.hpp"
 #include "sca/pipeline.hpp"
 #include "optimized/dynamics/tree_dynamics.hpp"
+#include "optimized/pipeline/dynamics_worker.hpp"
 
 namespace sca::optimized {
 
 class OptimizedPipeline final : public Pipeline {
  public:
   /// @throws std::invalid_argument for an unknown backend name.
-  OptimizedPipeline(const Model& model, const PipelineOptions& options);
+  /// two_core: Pipeline "optimized-2core": the dynamics (TreeDynamics::update) on a pinned
+  /// worker thread while this thread computes the distance half (own dynamics only; with
+  /// another dynamics backend the cycle stays on one core).
+  OptimizedPipeline(const Model& model, const PipelineOptions& options, bool two_core = false);
+  ~OptimizedPipeline() override;
 
-  std::string_view name() const override { return "optimized"; }
+  std::string_view name() const override { return worker_ ? "optimized-2core" : "optimized"; }
   CycleOutput makeOutput() const override;
   CycleMode step(const CycleInput& in, CycleOutput& out) override;
   void reset() override;
 
  private:
+  /// M's diagonal, g and L of this cycle from the link poses in X_WL_ (own dynamics): on the
+  /// worker in the 2-core variant. Writes only tree_, g_, M_'s diagonal and dynamics_ok_.
+  void ownDynamics();
   /// Support path of a link: its dofs from the nearest movable joint up to the root.
   const std::int32_t* pathBegin(LinkIndex link) const { return tree_.path(link).data(); }
   const std::int32_t* pathEnd(LinkIndex link) const { return tree_.path(link).data() + tree_.path(link).size(); }
@@ -66,6 +74,8 @@ class OptimizedPipeline final : public Pipeline {
   Eigen::VectorXd tau_coll_;
   std::vector<std::uint32_t> stamp_;  ///< per dof: pair counter, for the union of two paths
   std::uint32_t stamp_now_ = 0;
+  bool dynamics_ok_ = true;
+  std::unique_ptr<DynamicsWorker> worker_;  ///< the second core; null on one core
 
   CycleFrame frame_;  ///< validation, brakes, admittance (31), tau_cmd (32): shared by every pipeline
 };

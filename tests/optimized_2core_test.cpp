@@ -1,0 +1,106 @@
+// Pipeline "optimized-2core" (the dynamics on a pinned worker thread) gives bitwise the outputs
+// of Pipeline "optimized" (the same code on one core): on the standard workload with random
+// velocities, along a trajectory with brakes and resets, and on bad inputs; its step() allocates
+// nothing; and many pipelines can be created and destroyed (the worker joins).
+#include <cstring>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "sca/model_io.hpp"
+#include "sca/pipeline.hpp"
+#include "sca/workload.hpp"
+#include "support/test_support.hpp"
+
+namespace sca {
+namespace {
+
+const Model& justin() {
+  static const Model model = loadModel(test::modelsDir() / "justin");
+  return model;
+}
+
+bool same(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
+
+void expectBitwiseEqual(const CycleOutput& a, const CycleOutput& b, const std::string& what) {
+  ASSERT_EQ(a.mode, b.mode) << what;
+  ASSERT_EQ(a.reason, b.reason) << what;
+  ASSERT_EQ(a.n_pairs, b.n_pairs) << what;
+  for (Eigen::Index i = 0; i < a.tau_cmd.size(); ++i) {
+    EXPECT_TRUE(same(a.tau_coll[i], b.tau_coll[i])) << what << " tau_coll " << i;
+    EXPECT_TRUE(same(a.tau_cmd[i], b.tau_cmd[i])) << what << " tau_cmd " << i;
+  }
+  for (Eigen::Index i = 0; i < a.q_d.size(); ++i) EXPECT_TRUE(same(a.q_d[i], b.q_d[i])) << what << " q_d " << i;
+  for (std::size_t k = 0; k < a.n_pairs; ++k) {
+    const PairReport &x = a.pairs[k], &y = b.pairs[k];
+    EXPECT_TRUE(x.volume_a == y.volume_a && x.volume_b == y.volume_b && x.action == y.action) << what << " pair " << k;
+    EXPECT_TRUE(same(x.distance, y.distance) && same(x.force, y.force) && same(x.damping, y.damping) &&
+                same(x.reflected_mass_a, y.reflected_mass_a) && same(x.reflected_mass_b, y.reflected_mass_b) &&
+                same(x.e_pair, y.e_pair))
+        << what << " pair " << k;
+  }
+}
+
+PipelineOptions implementation(const std::string& name) {
+  PipelineOptions o;
+  o.implementation = name;
+  return o;
+}
+
+TEST(Optimized2Core, BitwiseTheOneCoreOutputs) {
+  const Model& model = justin();
+  const auto one = makePipeline(model, implementation("optimized"));
+  const auto two = makePipeline(model, implementation("optimized-2core"));
+  EXPECT_EQ(two->name(), "optimized-2core");
+  CycleOutput out_1 = one->makeOutput(), out_2 = two->makeOutput();
+  std::mt19937 rng(11);
+  std::normal_distribution<double> speed(0.0, 0.5);
+  const std::vector<Eigen::VectorXd> qs = standardWorkload(model, {300, 0.7, 13});
+  int brakes = 0;
+  for (std::size_t k = 0; k < qs.size(); ++k) {
+    CycleInput in{qs[k], Eigen::VectorXd::NullaryExpr(model.dof(), [&] { return speed(rng); }), {}};
+    if (k % 17 == 5) in.q[3] = std::numeric_limits<double>::quiet_NaN();  // bad input: brakes
+    if (k % 23 == 7) in.qd.resize(2);                                      // wrong size: brakes
+    one->step(in, out_1);
+    two->step(in, out_2);
+    expectBitwiseEqual(out_1, out_2, "cycle " + std::to_string(k));
+    brakes += out_1.mode == CycleMode::kBrakesEngaged;
+    if (k % 40 == 0) {  // latched brakes carry over otherwise; both are reset together
+      one->reset();
+      two->reset();
+    }
+  }
+  EXPECT_GT(brakes, 0);
+}
+
+TEST(Optimized2Core, StepDoesNotAllocate) {
+  const Model& model = justin();
+  const auto pipeline = makePipeline(model, implementation("optimized-2core"));
+  CycleOutput out = pipeline->makeOutput();
+  std::vector<CycleInput> inputs;
+  for (const Eigen::VectorXd& q : standardWorkload(model, {40, 0.5, 3}))
+    inputs.push_back({q, Eigen::VectorXd::Constant(model.dof(), 0.1), {}});
+  pipeline->step(inputs[0], out);
+  const test::AllocationCounter counter;  // this thread; the worker's job is TreeDynamics::update
+  for (const CycleInput& in : inputs) {
+    pipeline->step(in, out);
+    pipeline->reset();
+  }
+  EXPECT_EQ(counter.count(), 0);
+}
+
+TEST(Optimized2Core, CreatedAndDestroyedRepeatedly) {
+  const Model& model = justin();
+  CycleInput in{Eigen::VectorXd::Zero(model.dof()), Eigen::VectorXd::Zero(model.dof()), {}};
+  for (int k = 0; k < 20; ++k) {
+    const auto pipeline = makePipeline(model, implementation("optimized-2core"));
+    CycleOutput out = pipeline->makeOutput();
+    if (k % 2 == 0) pipeline->step(in, out);  // and destroyed right after (or without a cycle)
+  }
+}
+
+}  // namespace
+}  // namespace sca
