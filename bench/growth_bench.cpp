@@ -76,11 +76,12 @@ void growthCycle(benchmark::State& state, const sca::Model* model, const std::st
   const auto pipeline = sca::makePipeline(*model, options);
   const Samples s = samples(*model);
   sca::CycleOutput out = pipeline->makeOutput();
-  sca::CycleInput in{s.q[0], s.qd[0], {}};
+  Eigen::VectorXd q = s.q[0], qd = s.qd[0];  // the input's views read these
+  const sca::CycleInput in{q, qd};
   std::size_t k = 0;
   for (auto _ : state) {
-    in.q = s.q[k % s.q.size()];
-    in.qd = s.qd[k % s.qd.size()];
+    q = s.q[k % s.q.size()];
+    qd = s.qd[k % s.qd.size()];
     ++k;
     const sca::CycleMode mode = pipeline->step(in, out);
     if (mode == sca::CycleMode::kBrakesEngaged) pipeline->reset();  // keep computing full cycles

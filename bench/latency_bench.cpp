@@ -60,7 +60,8 @@ Run measure(const sca::Model& model, const std::string& implementation, std::siz
   const auto pipeline = sca::makePipeline(model, options);
   sca::CycleOutput out = pipeline->makeOutput();
   const sca::bench::EntanglingTrajectory trajectory(model);
-  sca::CycleInput in{Eigen::VectorXd::Zero(model.dof()), Eigen::VectorXd::Zero(model.dof()), {}};
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(model.dof()), qd = q;  // the input's views read these
+  const sca::CycleInput in{q, qd};
   std::vector<double> ns(cycles);
   Run run;
   run.implementation = implementation;
@@ -69,13 +70,13 @@ Run measure(const sca::Model& model, const std::string& implementation, std::siz
   const double period = model.params.cycle_period;
   // Warm-up: one trajectory second, untimed.
   for (std::size_t k = 0; k < 1000; ++k) {
-    trajectory.sample(static_cast<double>(k) * period, in.q, in.qd);
+    trajectory.sample(static_cast<double>(k) * period, q, qd);
     pipeline->step(in, out);
   }
   pipeline->reset();
   unsigned char sink = 0;
   for (std::size_t k = 0; k < cycles; ++k) {
-    trajectory.sample(static_cast<double>(k) * period, in.q, in.qd);
+    trajectory.sample(static_cast<double>(k) * period, q, qd);
     if (flush) {
       for (std::size_t b = 0; b < flush_buffer.size(); b += 64) flush_buffer[b] = static_cast<unsigned char>(k + b);
       sink ^= flush_buffer[k % flush_buffer.size()];

@@ -1,7 +1,8 @@
-# The SIMD / cache-aware implementation of the same interfaces. Depends on include/sca only
-# (and threads: the "optimized-2core" pipeline's pinned worker).
+# The SIMD / cache-aware implementation of the same interfaces. Sees include/sca, core/, itself
+# and the registry; never reference/. Threads: the "optimized-2core" pipeline's pinned worker.
 find_package(Threads REQUIRED)
 file(GLOB_RECURSE SCA_OPTIMIZED_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(SCA_OPTIMIZED_SOURCES)
-  sca_add_part(sca_optimized SOURCES ${SCA_OPTIMIZED_SOURCES} DEPS Threads::Threads)
+  sca_add_part(sca_optimized SOURCES ${SCA_OPTIMIZED_SOURCES} SEES optimized core src/registry.hpp
+               DEPS Threads::Threads)
 endif()

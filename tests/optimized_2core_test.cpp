@@ -61,9 +61,11 @@ TEST(Optimized2Core, BitwiseTheOneCoreOutputs) {
   const std::vector<Eigen::VectorXd> qs = standardWorkload(model, {300, 0.7, 13});
   int brakes = 0;
   for (std::size_t k = 0; k < qs.size(); ++k) {
-    CycleInput in{qs[k], Eigen::VectorXd::NullaryExpr(model.dof(), [&] { return speed(rng); }), {}};
-    if (k % 17 == 5) in.q[3] = std::numeric_limits<double>::quiet_NaN();  // bad input: brakes
-    if (k % 23 == 7) in.qd.resize(2);                                      // wrong size: brakes
+    Eigen::VectorXd q = qs[k];
+    Eigen::VectorXd qd = Eigen::VectorXd::NullaryExpr(model.dof(), [&] { return speed(rng); });
+    if (k % 17 == 5) q[3] = std::numeric_limits<double>::quiet_NaN();  // bad input: brakes
+    if (k % 23 == 7) qd.resize(2);                                     // wrong size: brakes
+    const CycleInput in{q, qd};
     one->step(in, out_1);
     two->step(in, out_2);
     expectBitwiseEqual(out_1, out_2, "cycle " + std::to_string(k));
@@ -80,9 +82,10 @@ TEST(Optimized2Core, StepDoesNotAllocate) {
   const Model& model = justin();
   const auto pipeline = makePipeline(model, implementation("optimized-2core"));
   CycleOutput out = pipeline->makeOutput();
+  const std::vector<Eigen::VectorXd> qs = standardWorkload(model, {40, 0.5, 3});
+  const Eigen::VectorXd qd = Eigen::VectorXd::Constant(model.dof(), 0.1);
   std::vector<CycleInput> inputs;
-  for (const Eigen::VectorXd& q : standardWorkload(model, {40, 0.5, 3}))
-    inputs.push_back({q, Eigen::VectorXd::Constant(model.dof(), 0.1), {}});
+  for (const Eigen::VectorXd& q : qs) inputs.push_back({q, qd});
   pipeline->step(inputs[0], out);
   const test::AllocationCounter counter;  // this thread; the worker's job is TreeDynamics::update
   for (const CycleInput& in : inputs) {
@@ -94,7 +97,8 @@ TEST(Optimized2Core, StepDoesNotAllocate) {
 
 TEST(Optimized2Core, CreatedAndDestroyedRepeatedly) {
   const Model& model = justin();
-  CycleInput in{Eigen::VectorXd::Zero(model.dof()), Eigen::VectorXd::Zero(model.dof()), {}};
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model.dof());
+  const CycleInput in{zero, zero};
   for (int k = 0; k < 20; ++k) {
     const auto pipeline = makePipeline(model, implementation("optimized-2core"));
     CycleOutput out = pipeline->makeOutput();

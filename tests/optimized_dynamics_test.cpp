@@ -40,8 +40,9 @@ void compareWithReference(const Model& model, const std::string& what, int sampl
   std::vector<Eigen::Isometry3d> X_WL(model.kinematics.links.size());
   for (int sample = 0; sample < samples; ++sample) {
     const Eigen::VectorXd q = test::randomConfiguration(model, rng);
-    ref->setConfiguration(q);
-    opt->setConfiguration(q);
+    computeLinkPoses(model, q, X_WL);
+    ref->setConfiguration(q, X_WL);
+    opt->setConfiguration(q, X_WL);
     ref->massMatrix(M_ref);
     opt->massMatrix(M_opt);
     ref->gravityTorques(g_ref);
@@ -61,7 +62,6 @@ void compareWithReference(const Model& model, const std::string& what, int sampl
       worst.J = std::max(worst.J, e_J);
     }
     // The factor: L^T L = M, and J M^-1 J^T along a path equals a dense solve.
-    computeLinkPoses(model, q, X_WL);
     ASSERT_TRUE(tree.update(X_WL)) << what;
     ASSERT_TRUE(dense.factorize(M_ref)) << what;
     const Eigen::LLT<Eigen::MatrixXd> llt(M_ref);

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "sca/backend_info.hpp"
 #include "sca/model.hpp"
 
 namespace sca {
@@ -58,7 +59,8 @@ class DistanceBackend {
   virtual bool allocationFree() const = 0;
   /// Distances and witness points of every checked pair of the model the backend was made for,
   /// at the given link poses.  (2)-(5)
-  /// @pre X_WL.size() == links, out.size() == model.checked_pairs.size(). Never throws.
+  /// @pre X_WL.size() == links, out.size() == model.checked_pairs.size() (checked in debug
+  /// builds by the reference and optimized backends). Never throws.
   virtual void computeDistances(std::span<const Eigen::Isometry3d> X_WL,
                                 std::span<PairDistance> out) = 0;
   /// True when computeClosestDistances culls (skips pairs that cannot be among the n_p closest).
@@ -74,11 +76,6 @@ class DistanceBackend {
     (void)n_p;
     computeDistances(X_WL, out);
   }
-};
-
-struct BackendInfo {
-  std::string name;
-  std::string description;
 };
 
 /// Create a distance backend for `model` by name ("reference", "fcl-libccd", ...).

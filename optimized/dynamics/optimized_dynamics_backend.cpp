@@ -1,5 +1,6 @@
-// Dynamics backend "optimized": TreeDynamics behind sca::DynamicsBackend (forward kinematics by
-// the shared computeLinkPoses, then the one-pass CRBA + L^T L + g).
+// Dynamics backend "optimized": TreeDynamics behind sca::DynamicsBackend (the one-pass CRBA +
+// L^T L + g on the link poses the caller computed once for the cycle).
+#include <algorithm>
 #include <memory>
 
 #include "optimized/dynamics/tree_dynamics.hpp"
@@ -13,13 +14,15 @@ namespace {
 class OptimizedDynamicsBackend final : public DynamicsBackend {
  public:
   explicit OptimizedDynamicsBackend(const Model& model)
-      : model_(model), tree_(model_), X_WL_(model_.kinematics.links.size(), Eigen::Isometry3d::Identity()) {
-    setConfiguration(Eigen::VectorXd::Zero(model_.dof()));
+      : tree_(model), X_WL_(model.kinematics.links.size(), Eigen::Isometry3d::Identity()) {
+    computeLinkPoses(model, Eigen::VectorXd::Zero(model.dof()), X_WL_);
+    tree_.update(X_WL_);
   }
   std::string_view name() const override { return "optimized"; }
   bool allocationFree() const override { return true; }
-  void setConfiguration(const Eigen::Ref<const Eigen::VectorXd>& q) override {
-    computeLinkPoses(model_, q, X_WL_);
+  void setConfiguration(const Eigen::Ref<const Eigen::VectorXd>& /*q*/,
+                        std::span<const Eigen::Isometry3d> X_WL) override {
+    std::copy(X_WL.begin(), X_WL.end(), X_WL_.begin());  // kept for pointJacobian's p_L -> p_W
     tree_.update(X_WL_);  // a failed factorization leaves M and g as computed: the caller checks
   }
   void massMatrix(Eigen::Ref<Eigen::MatrixXd> M) override { tree_.massMatrix(M); }
@@ -29,7 +32,6 @@ class OptimizedDynamicsBackend final : public DynamicsBackend {
   }
 
  private:
-  Model model_;
   TreeDynamics tree_;
   std::vector<Eigen::Isometry3d> X_WL_;
 };

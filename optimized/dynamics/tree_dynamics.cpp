@@ -158,7 +158,7 @@ void TreeDynamics::massMatrix(Eigen::Ref<Eigen::MatrixXd> M) const {
 }
 
 double TreeDynamics::projectedJacobian(LinkIndex link, const Eigen::Vector3d& p_W, const Eigen::Vector3d& e_W,
-                                       const Eigen::VectorXd& qd, Eigen::VectorXd& J) const {
+                                       const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::VectorXd& J) const {
   // (19), (23): e^T (v_j + w_j x p) = e . v_j + (p x e) . w_j.
   const Eigen::Vector3d p_x_e = p_W.cross(e_W);
   double d_dot = 0.0;

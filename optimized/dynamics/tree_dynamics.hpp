@@ -57,7 +57,7 @@ class TreeDynamics {
   /// e^T J_x of the world point p_W on `link` into J[j] for the dofs j on its path (others
   /// untouched); returns the contact speed e^T J_x q_dot (23).
   double projectedJacobian(LinkIndex link, const Eigen::Vector3d& p_W, const Eigen::Vector3d& e_W,
-                           const Eigen::VectorXd& qd, Eigen::VectorXd& J) const;
+                           const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::VectorXd& J) const;
   /// World-frame point Jacobian J_x (19) of p_W on `link` (columns off the path zeroed).
   void pointJacobian(LinkIndex link, const Eigen::Vector3d& p_W, Eigen::Ref<Eigen::Matrix3Xd> J_W) const;
   /// J M^-1 J^T = |L^-T J^T|^2 (25) for J non-zero on the support path of `link` only: the

@@ -1,21 +1,13 @@
-// The optimized control cycle, Pipeline "optimized". See optimized_pipeline.hpp.
+// The optimized control cycle, Pipelines "optimized" and "optimized-2core". See optimized_pipeline.hpp.
 #include "optimized/pipeline/optimized_pipeline.hpp"
 
-#include <algorithm>
 #include <cmath>
-#include <limits>
 #include <span>
 
-#include "optimized/pipeline/field_math.hpp"
 #include "sca/kinematics.hpp"
 #include "src/registry.hpp"
 
 namespace sca::optimized {
-namespace {
-/// Inverse reflected mass J M^-1 J^T below which a contact point counts as immovable [1/kg]
-/// (the reference pipeline's threshold: the same points are immovable in both).
-constexpr double kImmovableInverseMass = 1e-12;
-}  // namespace
 
 OptimizedPipeline::OptimizedPipeline(const Model& model, const PipelineOptions& options, bool two_core)
     : model_(model), tree_(model_), frame_(model) {
@@ -26,9 +18,8 @@ OptimizedPipeline::OptimizedPipeline(const Model& model, const PipelineOptions& 
   distance_ = makeDistanceBackend(resolved.distance_backend, model_);
   if (resolved.dynamics_backend != "optimized") dynamics_ = makeDynamicsBackend(resolved.dynamics_backend, model_);
   n_p_ = frame_.pairCapacity();
-  const Kinematics& kin = model_.kinematics;
   const Eigen::Index n = model_.dof();
-  X_WL_.assign(kin.links.size(), Eigen::Isometry3d::Identity());
+  X_WL_.assign(model_.kinematics.links.size(), Eigen::Isometry3d::Identity());
   all_pairs_.assign(model_.checked_pairs.size(), PairDistance{});
   M_ = Eigen::MatrixXd::Zero(n, n);
   g_ = Eigen::VectorXd::Zero(n);
@@ -38,127 +29,89 @@ OptimizedPipeline::OptimizedPipeline(const Model& model, const PipelineOptions& 
   if (two_core && dynamics_ == nullptr) worker_ = std::make_unique<DynamicsWorker>([this] { ownDynamics(); });
 }
 
-OptimizedPipeline::~OptimizedPipeline() = default;  // worker_ is destroyed (joined) before what it touches
-
-void OptimizedPipeline::ownDynamics() {
-  dynamics_ok_ = tree_.update(X_WL_);
-  g_ = tree_.gravity();
-  for (Eigen::Index i = 0; i < g_.size(); ++i) M_(i, i) = tree_.massDiagonal(static_cast<std::int32_t>(i));
-}
+OptimizedPipeline::~OptimizedPipeline() = default;
 
 CycleOutput OptimizedPipeline::makeOutput() const { return frame_.makeOutput(); }
 
 void OptimizedPipeline::reset() { frame_.reset(); }
 
-CycleMode OptimizedPipeline::step(const CycleInput& in, CycleOutput& out) {
-  const AvoidanceParameters& p = model_.params;
-  // ---- validate inputs (sizes, then finiteness): CycleFrame, shared by every pipeline.
-  if (!frame_.beginCycle(in, out)) return out.mode;
+void OptimizedPipeline::ownDynamics() {
+  dynamics_ok_ = tree_.update(X_WL_);  // CRBA (18) + L^T L + g (10) in one pass
+  g_ = tree_.gravity();
+  for (Eigen::Index i = 0; i < g_.size(); ++i) M_(i, i) = tree_.massDiagonal(static_cast<std::int32_t>(i));
+}
 
-  // ---- step 1, then the two halves: the dynamics (step 7) needs only the link poses, so on two
-  // cores it runs on the worker while this thread computes steps 2-5.
-  computeLinkPoses(model_, in.q, X_WL_);
+CycleMode OptimizedPipeline::step(const CycleInput& in, CycleOutput& out) {
+  if (!frame_.beginCycle(in, out)) return out.mode;  // sizes, then finiteness
+  // Step 1 (the core's forward kinematics, once per cycle); then the two halves, which need only
+  // the link poses: on two cores the dynamics (step 7) runs on the worker meanwhile.
+  computeLinkPoses(model_, in.q, X_WL_);  // (2)
   if (worker_) worker_->start();
   else if (dynamics_ == nullptr) ownDynamics();
-
-  // ---- steps 2-5.
-  distance_->computeClosestDistances(X_WL_, n_p_, all_pairs_);  // exact culling where the backend can
-  const std::size_t n_pairs =
-      selectClosestPairs(model_, all_pairs_, X_WL_, n_p_, std::span<ContactPair>(out.contacts.data(), n_p_));
-  out.n_pairs = n_pairs;
-
-  // ---- step 7: M, g and M = L^T L (tree-sparse), in one pass on this cycle's link poses.
-  if (worker_) {
-    worker_->wait();
-  } else if (dynamics_ != nullptr) {
-    dynamics_->setConfiguration(in.q);
-    dynamics_->massMatrix(M_);
-    dynamics_->gravityTorques(g_);
-    dynamics_ok_ = M_.allFinite() && g_.allFinite() && tree_.factorize(M_);
+  // Steps 2-5: the "closest n_p" query (exact culling where the backend can), the core's selection.
+  distance_->computeClosestDistances(X_WL_, n_p_, all_pairs_);  // (3)-(5)
+  out.n_pairs = selectClosestPairs(model_, all_pairs_, X_WL_, n_p_, std::span<ContactPair>(out.contacts.data(), n_p_));
+  // Step 7: M (18), g (10); M = L^T L (tree-sparse).
+  bool dynamics_ok = true;
+  if (dynamics_ == nullptr) {
+    if (worker_) worker_->wait();
+    frame_.rememberGravity(g_);
+    dynamics_ok = dynamics_ok_;
+  } else {
+    dynamics_ok = core::computeMassAndGravity(*dynamics_, in.q, X_WL_, M_, g_, frame_) && tree_.factorize(M_);
   }
-  const bool dynamics_ok = dynamics_ok_;
-  frame_.rememberGravity(g_);
   if (!dynamics_ok) return frame_.engageBrakes(StopReason::kNumericalFailure, out);
-
-  // ---- steps 6, 8, 9, 12 per pair, over the support paths.
-  StopReason stop = StopReason::kNone;
-  bool any_max_force = false;
+  // Steps 6, 8, 9, 12: the core's per-pair rules with this pipeline's support-path motion and torques.
   tau_coll_.setZero();
-  const auto immovableIfTiny = [](double inv_m) { return inv_m > kImmovableInverseMass ? inv_m : 0.0; };
-  for (std::size_t k = 0; k < n_pairs; ++k) {
-    const ContactPair& c = out.contacts[k];
-    PairReport& r = out.pairs[k];
-    r = PairReport{};
-    r.volume_a = c.volume_a;
-    r.volume_b = c.volume_b;
-    const double d = c.world.distance;
-    const Eigen::Vector3d& e = c.world.e_W;  // (21)
-    r.distance = d;
-    if (!std::isfinite(d) || !e.allFinite()) {
-      stop = StopReason::kNumericalFailure;
-      continue;
-    }
-    const Field field{p.d_start, std::min(model_.volumes[c.volume_a].F_max, model_.volumes[c.volume_b].F_max)};
+  const core::PairOutcomes outcomes = core::evaluatePairs(
+      model_, out, [&](const ContactPair& c) { return pairMotion(c, in.qd); },
+      [&](const ContactPair& c, double s) { addPairTorque(c, s); });
+  // Steps 10, 11 and the brake latch: admittance (31), tau_cmd (32).
+  return frame_.finishCycle(in, M_, tau_coll_, g_, outcomes.stop, outcomes.any_max_force, out);
+}
 
-    // (19), (23): J_i = e^T J_x,i and d_dot_i on the path of link a; likewise for b.
-    double d_dot_a = 0.0, d_dot_b = 0.0;
-    if (dynamics_ == nullptr) {
-      d_dot_a = tree_.projectedJacobian(c.link_a, c.world.p_W_a, e, in.qd, J_a_);
-      d_dot_b = tree_.projectedJacobian(c.link_b, c.world.p_W_b, e, in.qd, J_b_);
-    } else {
-      dynamics_->pointJacobian(c.link_a, c.p_La_a, J_x_a_);
-      dynamics_->pointJacobian(c.link_b, c.p_Lb_b, J_x_b_);
-      for (const std::int32_t* q = pathBegin(c.link_a); q != pathEnd(c.link_a); ++q) {
-        J_a_[*q] = J_x_a_.col(*q).dot(e);
-        d_dot_a += J_a_[*q] * in.qd[*q];
-      }
-      for (const std::int32_t* q = pathBegin(c.link_b); q != pathEnd(c.link_b); ++q) {
-        J_b_[*q] = J_x_b_.col(*q).dot(e);
-        d_dot_b += J_b_[*q] * in.qd[*q];
-      }
+core::PairMotion OptimizedPipeline::pairMotion(const ContactPair& c, const VectorView& qd) {
+  const Eigen::Vector3d& e = c.world.e_W;  // (21)
+  // (19), (22), (23): J_i = e^T J_x,i and d_dot_i on the path of link a; likewise for b (direct
+  // influence only, (12)).
+  core::PairMotion m;
+  if (dynamics_ == nullptr) {
+    m.d_dot_a = tree_.projectedJacobian(c.link_a, c.world.p_W_a, e, qd, J_a_);
+    m.d_dot_b = tree_.projectedJacobian(c.link_b, c.world.p_W_b, e, qd, J_b_);
+  } else {
+    dynamics_->pointJacobian(c.link_a, c.p_La_a, J_x_a_);
+    dynamics_->pointJacobian(c.link_b, c.p_Lb_b, J_x_b_);
+    for (const std::int32_t* q = pathBegin(c.link_a); q != pathEnd(c.link_a); ++q) {
+      J_a_[*q] = J_x_a_.col(*q).dot(e);
+      m.d_dot_a += J_a_[*q] * qd[*q];
     }
-    r.d_dot_a = d_dot_a;
-    r.d_dot_b = d_dot_b;
-    // (25) through the tree-sparse factor; immovable points as in the reference.
-    const double inv_m_a = immovableIfTiny(tree_.inverseMass(c.link_a, J_a_, x_a_));
-    const double inv_m_b = immovableIfTiny(tree_.inverseMass(c.link_b, J_b_, x_b_));
-    r.reflected_mass_a = inv_m_a > 0.0 ? 1.0 / inv_m_a : 0.0;
-    r.reflected_mass_b = inv_m_b > 0.0 ? 1.0 / inv_m_b : 0.0;
-    double inv_m_ab = 0.0;  // (17) drops J_i M^-1 J_j^T; the coupled variant keeps it
-    if (p.coupled_reflected_mass && inv_m_a > 0.0 && inv_m_b > 0.0)
-      for (const std::int32_t* q = pathBegin(c.link_a); q != pathEnd(c.link_a); ++q) inv_m_ab += x_a_[*q] * x_b_[*q];
-    double m_rel = relativeModeMass(inv_m_a, inv_m_b, inv_m_ab);
-    if (m_rel * kImmovableInverseMass > 1.0) m_rel = std::numeric_limits<double>::infinity();
-
-    // (33)-(36), overshoot model, reconstructed (37).
-    r.e_pair = pairKineticEnergy(d_dot_a, d_dot_b, inv_m_a, inv_m_b);
-    r.d_ke = kineticEnergyDistance(r.e_pair, field);
-    r.d_os = overshootDistance(d_dot_a, d_dot_b, p.d_os);
-    r.action = emergencyAction(d, isApproaching(d_dot_a, d_dot_b), r.d_ke, r.d_os, p.d_geom, p.d_start);
-    if (r.action == PairAction::kBrakeGeometric && stop == StopReason::kNone) stop = StopReason::kGeometricDistance;
-    if (r.action == PairAction::kBrakeOvershoot && stop == StopReason::kNone) stop = StopReason::kOvershootDistance;
-    if (r.action == PairAction::kMaxForce) any_max_force = true;
-
-    // (15) / F_max (37.3); damping (28); (29): tau += (J_j - J_i)^T (F - c (d_dot_j - d_dot_i))
-    // over the union of both paths.
-    r.force = r.action == PairAction::kMaxForce ? field.F_max : repulsiveForce(d, field);
-    r.damping = relativeModeDamping(localStiffness(d, field), m_rel, p.zeta_2);
-    const double s = r.force - r.damping * (d_dot_b - d_dot_a);
-    ++stamp_now_;
-    if (s != 0.0) {
-      for (const std::int32_t* q = pathBegin(c.link_b); q != pathEnd(c.link_b); ++q) {
-        tau_coll_[*q] += s * (J_b_[*q] - J_a_[*q]);
-        stamp_[*q] = stamp_now_;
-      }
-      for (const std::int32_t* q = pathBegin(c.link_a); q != pathEnd(c.link_a); ++q)
-        if (stamp_[*q] != stamp_now_) tau_coll_[*q] += s * (J_b_[*q] - J_a_[*q]);
+    for (const std::int32_t* q = pathBegin(c.link_b); q != pathEnd(c.link_b); ++q) {
+      J_b_[*q] = J_x_b_.col(*q).dot(e);
+      m.d_dot_b += J_b_[*q] * qd[*q];
     }
-    // Back to all-zero for the next pair.
-    for (const std::int32_t* q = pathBegin(c.link_a); q != pathEnd(c.link_a); ++q) J_a_[*q] = x_a_[*q] = 0.0;
-    for (const std::int32_t* q = pathBegin(c.link_b); q != pathEnd(c.link_b); ++q) J_b_[*q] = x_b_[*q] = 0.0;
   }
-  // ---- steps 10, 11 and the brake latch: admittance (31), tau_cmd (32) (CycleFrame).
-  return frame_.finishCycle(in, M_, tau_coll_, g_, stop, any_max_force, out);
+  // (24), (25) through the tree-sparse factor; the core's immovable-point rule.
+  m.inv_mass_a = core::movableInverseMass(tree_.inverseMass(c.link_a, J_a_, x_a_));
+  m.inv_mass_b = core::movableInverseMass(tree_.inverseMass(c.link_b, J_b_, x_b_));
+  if (core::keepsCoupling(model_.params, m.inv_mass_a, m.inv_mass_b))
+    for (const std::int32_t* q = pathBegin(c.link_a); q != pathEnd(c.link_a); ++q) m.inv_mass_ab += x_a_[*q] * x_b_[*q];
+  return m;
+}
+
+void OptimizedPipeline::addPairTorque(const ContactPair& c, double s) {
+  // (29): tau += (J_j - J_i)^T s over the union of both support paths.
+  ++stamp_now_;
+  if (s != 0.0) {
+    for (const std::int32_t* q = pathBegin(c.link_b); q != pathEnd(c.link_b); ++q) {
+      tau_coll_[*q] += s * (J_b_[*q] - J_a_[*q]);
+      stamp_[*q] = stamp_now_;
+    }
+    for (const std::int32_t* q = pathBegin(c.link_a); q != pathEnd(c.link_a); ++q)
+      if (stamp_[*q] != stamp_now_) tau_coll_[*q] += s * (J_b_[*q] - J_a_[*q]);
+  }
+  // Back to all-zero for the next pair.
+  for (const std::int32_t* q = pathBegin(c.link_a); q != pathEnd(c.link_a); ++q) J_a_[*q] = x_a_[*q] = 0.0;
+  for (const std::int32_t* q = pathBegin(c.link_b); q != pathEnd(c.link_b); ++q) J_b_[*q] = x_b_[*q] = 0.0;
 }
 
 namespace {

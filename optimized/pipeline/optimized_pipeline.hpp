@@ -1,19 +1,22 @@
 #pragma once
 /// @file
-/// The optimized control cycle, registered as Pipeline "optimized": the outputs of Pipeline
-/// "reference" (same mode, reason and per-pair actions; torques to rounding, see
-/// tests/equivalence_pipeline_test.cpp) with less work per cycle:
-///  - distances by the backend named in the options (the cycle benchmark passes "optimized");
-///  - M = L^T L, the tree-structured factorization (Featherstone, RBDA §6.5): L has the
-///    branch-induced sparsity of M (no fill-in), so the factorization costs sum depth(i)^2
-///    instead of n^3/3 for a dense LLT;
+/// The optimized control cycle, registered as Pipeline "optimized" (and "optimized-2core"): the
+/// outputs of Pipeline "reference" (same mode, reason and per-pair actions; torques to rounding,
+/// see tests/equivalence_pipeline_test.cpp) with less work per cycle:
+///  - distances by the backend named in the options (default "optimized"), through the "closest
+///    n_p" query: exact culling where the backend can (optimized_backend.hpp);
+///  - its own dynamics by default (optimized/dynamics/tree_dynamics.hpp): fixed-joint bodies
+///    merged, CRBA, M = L^T L (Featherstone, RBDA §6.5, no fill-in, cost sum depth(i)^2) and
+///    g(q) in one pass on the cycle's link poses; another dynamics backend by name is factorized
+///    the same way;
 ///  - inverse reflected masses J M^-1 J^T = |L^-T J^T|^2 (25): with J^T non-zero only on the
 ///    support path of the contact link, L^-T J^T is too, so each solve costs depth^2, not n^2;
 ///  - e^T J_x (23), d_dot (23) and the torque update (29) over the support paths only;
 ///  - every buffer sized in the constructor (fixed capacity), nothing allocated in step().
-/// Dynamics: by default its own (optimized/dynamics/tree_dynamics.hpp: merged bodies, CRBA +
-/// L^T L + g in one pass on the cycle's link poses, Jacobians along the support paths), so the
-/// cycle calls no reference code; another dynamics backend by name for comparisons.
+///  - "optimized-2core": the dynamics on a pinned worker thread (dynamics_worker.hpp) while this
+///    thread computes the distance half; they meet before the per-pair loop.
+/// Formulas, per-pair rules (core/pair_rules.hpp), forward kinematics, n_p selection and the
+/// cycle frame are the core's; this class keeps only what it does faster.
 /// Internal header: the public interface is sca::Pipeline.
 
 #include <cstdint>
@@ -23,22 +26,23 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "core/cycle_frame.hpp"
+#include "core/cycle_steps.hpp"
+#include "core/pair_rules.hpp"
+#include "optimized/dynamics/tree_dynamics.hpp"
+#include "optimized/pipeline/dynamics_worker.hpp"
 #include "sca/distance.hpp"
 #include "sca/dynamics.hpp"
 #include "sca/model.hpp"
-#include "sca/cycle_frame.hpp"
 #include "sca/pipeline.hpp"
-#include "optimized/dynamics/tree_dynamics.hpp"
-#include "optimized/pipeline/dynamics_worker.hpp"
 
 namespace sca::optimized {
 
 class OptimizedPipeline final : public Pipeline {
  public:
   /// @throws std::invalid_argument for an unknown backend name.
-  /// two_core: Pipeline "optimized-2core": the dynamics (TreeDynamics::update) on a pinned
-  /// worker thread while this thread computes the distance half (own dynamics only; with
-  /// another dynamics backend the cycle stays on one core).
+  /// two_core: Pipeline "optimized-2core" (own dynamics only; with another dynamics backend the
+  /// cycle stays on one core).
   OptimizedPipeline(const Model& model, const PipelineOptions& options, bool two_core = false);
   ~OptimizedPipeline() override;
 
@@ -48,8 +52,12 @@ class OptimizedPipeline final : public Pipeline {
   void reset() override;
 
  private:
-  /// M's diagonal, g and L of this cycle from the link poses in X_WL_ (own dynamics): on the
-  /// worker in the 2-core variant. Writes only tree_, g_, M_'s diagonal and dynamics_ok_.
+  /// Step 6 and (25) for one pair over the support paths: J_a_, J_b_, x_a_, x_b_ filled there.
+  core::PairMotion pairMotion(const ContactPair& c, const VectorView& qd);
+  /// (29) for one pair over the union of both paths; then J_a_, J_b_, x_a_, x_b_ back to zero.
+  void addPairTorque(const ContactPair& c, double s);
+  /// Step 7 with the own dynamics from X_WL_: tree_ (M's rows, L, g), g_, M_'s diagonal and
+  /// dynamics_ok_; nothing else (it runs on the worker in the 2-core variant).
   void ownDynamics();
   /// Support path of a link: its dofs from the nearest movable joint up to the root.
   const std::int32_t* pathBegin(LinkIndex link) const { return tree_.path(link).data(); }
@@ -57,8 +65,7 @@ class OptimizedPipeline final : public Pipeline {
 
   Model model_;
   std::unique_ptr<DistanceBackend> distance_;
-  /// Null with the default dynamics ("optimized"): TreeDynamics runs on the cycle's link poses.
-  /// Another backend by name: M and g from it, factorized by TreeDynamics::factorize.
+  /// Null with the default dynamics ("optimized"): TreeDynamics on the cycle's link poses.
   std::unique_ptr<DynamicsBackend> dynamics_;
   TreeDynamics tree_;
   std::size_t n_p_ = 0;
@@ -75,9 +82,10 @@ class OptimizedPipeline final : public Pipeline {
   std::vector<std::uint32_t> stamp_;  ///< per dof: pair counter, for the union of two paths
   std::uint32_t stamp_now_ = 0;
   bool dynamics_ok_ = true;
-  std::unique_ptr<DynamicsWorker> worker_;  ///< the second core; null on one core
 
-  CycleFrame frame_;  ///< validation, brakes, admittance (31), tau_cmd (32): shared by every pipeline
+  core::CycleFrame frame_;  ///< validation, brakes, admittance (31), tau_cmd (32): shared by every pipeline
+  /// The second core; null on one core. Declared last: joined before anything it touches goes.
+  std::unique_ptr<DynamicsWorker> worker_;
 };
 
 }  // namespace sca::optimized
