@@ -1,17 +1,20 @@
 #pragma once
 /// @file
-/// The optimized control cycle, registered as Pipeline "optimized": the outputs of Pipeline
-/// "reference" (same mode, reason and per-pair actions; torques to rounding, see
-/// tests/equivalence_pipeline_test.cpp) with less work per cycle:
-///  - distances by the backend named in the options (the cycle benchmark passes "optimized");
-///  - M = L^T L, the tree-structured factorization (Featherstone, RBDA §6.5): L has the
-///    branch-induced sparsity of M (no fill-in), so the factorization costs sum depth(i)^2
-///    instead of n^3/3 for a dense LLT;
+/// The optimized control cycle, registered as Pipeline "optimized" (and "optimized-2core"): the
+/// outputs of Pipeline "reference" (same mode, reason and per-pair actions; torques to rounding,
+/// see tests/equivalence_pipeline_test.cpp) with less work per cycle:
+///  - distances by the backend named in the options (default "optimized"), through the "closest
+///    n_p" query: exact culling where the backend can (optimized_backend.hpp);
+///  - its own dynamics by default (optimized/dynamics/tree_dynamics.hpp): fixed-joint bodies
+///    merged, CRBA, M = L^T L (Featherstone, RBDA §6.5, no fill-in, cost sum depth(i)^2) and
+///    g(q) in one pass on the cycle's link poses; another dynamics backend by name is factorized
+///    the same way;
 ///  - inverse reflected masses J M^-1 J^T = |L^-T J^T|^2 (25): with J^T non-zero only on the
 ///    support path of the contact link, L^-T J^T is too, so each solve costs depth^2, not n^2;
 ///  - e^T J_x (23), d_dot (23) and the torque update (29) over the support paths only;
 ///  - every buffer sized in the constructor (fixed capacity), nothing allocated in step().
-/// Dynamics (M, g, point Jacobians) by the backend named in the options (default "reference").
+///  - "optimized-2core": the dynamics on a pinned worker thread (dynamics_worker.hpp) while this
+///    thread computes the distance half; they meet before the per-pair loop.
 /// Formulas, per-pair rules (core/pair_rules.hpp), forward kinematics, n_p selection and the
 /// cycle frame are the core's; this class keeps only what it does faster.
 /// Internal header: the public interface is sca::Pipeline.
@@ -26,6 +29,8 @@
 #include "core/cycle_frame.hpp"
 #include "core/cycle_steps.hpp"
 #include "core/pair_rules.hpp"
+#include "optimized/dynamics/tree_dynamics.hpp"
+#include "optimized/pipeline/dynamics_worker.hpp"
 #include "sca/distance.hpp"
 #include "sca/dynamics.hpp"
 #include "sca/model.hpp"
@@ -36,9 +41,12 @@ namespace sca::optimized {
 class OptimizedPipeline final : public Pipeline {
  public:
   /// @throws std::invalid_argument for an unknown backend name.
-  OptimizedPipeline(const Model& model, const PipelineOptions& options);
+  /// two_core: Pipeline "optimized-2core" (own dynamics only; with another dynamics backend the
+  /// cycle stays on one core).
+  OptimizedPipeline(const Model& model, const PipelineOptions& options, bool two_core = false);
+  ~OptimizedPipeline() override;
 
-  std::string_view name() const override { return "optimized"; }
+  std::string_view name() const override { return worker_ ? "optimized-2core" : "optimized"; }
   CycleOutput makeOutput() const override;
   CycleMode step(const CycleInput& in, CycleOutput& out) override;
   void reset() override;
@@ -48,29 +56,24 @@ class OptimizedPipeline final : public Pipeline {
   core::PairMotion pairMotion(const ContactPair& c, const VectorView& qd);
   /// (29) for one pair over the union of both paths; then J_a_, J_b_, x_a_, x_b_ back to zero.
   void addPairTorque(const ContactPair& c, double s);
-  /// M = L^T L in place on the lower triangle of L_ (ancestor entries only). False if M is not
-  /// positive definite.
-  bool factorize();
-  /// x = L^-T J^T on the support path of `link` (x is zero elsewhere and stays so); returns
-  /// |x|^2 = J M^-1 J^T.
-  double inverseMass(LinkIndex link, const Eigen::VectorXd& J, Eigen::VectorXd& x) const;
+  /// Step 7 with the own dynamics from X_WL_: tree_ (M's rows, L, g), g_, M_'s diagonal and
+  /// dynamics_ok_; nothing else (it runs on the worker in the 2-core variant).
+  void ownDynamics();
   /// Support path of a link: its dofs from the nearest movable joint up to the root.
-  const std::int32_t* pathBegin(LinkIndex link) const { return path_.data() + path_offset_[link]; }
-  const std::int32_t* pathEnd(LinkIndex link) const { return path_.data() + path_offset_[link + 1]; }
+  const std::int32_t* pathBegin(LinkIndex link) const { return tree_.path(link).data(); }
+  const std::int32_t* pathEnd(LinkIndex link) const { return tree_.path(link).data() + tree_.path(link).size(); }
 
   Model model_;
   std::unique_ptr<DistanceBackend> distance_;
+  /// Null with the default dynamics ("optimized"): TreeDynamics on the cycle's link poses.
   std::unique_ptr<DynamicsBackend> dynamics_;
+  TreeDynamics tree_;
   std::size_t n_p_ = 0;
-
-  std::vector<std::int32_t> lambda_;       ///< parent dof on the support path, -1 at the root
-  std::vector<std::int32_t> path_offset_;  ///< per link (+1): range in path_
-  std::vector<std::int32_t> path_;         ///< support paths, each bottom-up (descending dofs)
 
   // Workspace, sized once.
   std::vector<Eigen::Isometry3d> X_WL_;
   std::vector<PairDistance> all_pairs_;
-  Eigen::MatrixXd M_, L_;
+  Eigen::MatrixXd M_;  ///< with the own dynamics only its diagonal is written (all CycleFrame reads)
   Eigen::VectorXd g_;
   Eigen::Matrix3Xd J_x_a_, J_x_b_;
   Eigen::VectorXd J_a_, J_b_;  ///< e^T J_x on the support paths, zero elsewhere between pairs
@@ -78,8 +81,11 @@ class OptimizedPipeline final : public Pipeline {
   Eigen::VectorXd tau_coll_;
   std::vector<std::uint32_t> stamp_;  ///< per dof: pair counter, for the union of two paths
   std::uint32_t stamp_now_ = 0;
+  bool dynamics_ok_ = true;
 
   core::CycleFrame frame_;  ///< validation, brakes, admittance (31), tau_cmd (32): shared by every pipeline
+  /// The second core; null on one core. Declared last: joined before anything it touches goes.
+  std::unique_ptr<DynamicsWorker> worker_;
 };
 
 }  // namespace sca::optimized
