@@ -6,12 +6,13 @@
 // Search: points in the principal-axis frame of the vertices; moves of one point (or all points)
 // by +-step along the three axes and along one seeded random direction, and stretches of the
 // point set along each axis and overall by +-step/extent; a move is kept when the volume drops;
-// step halves when a sweep keeps nothing, from extent/4 down to 1e-3 extent.
+// step halves when a sweep keeps nothing, from extent/4 down to 2e-3 extent.
 // A candidate is rejected as soon as one vertex lies beyond the radius at which it would tie the
 // best volume (vertices checked worst first), which makes most evaluations cheap.
-// Seeds: k = 1 the centre of the bounding box; k >= 2 the best k - 1 points plus a copy of the
-// point nearest the worst vertex (so the volume never grows with k), and for k = 2, 4, 8 the
-// principal axis / rectangle / box of half the vertices' extent. The final radius is recomputed
+// Seeds: k = 1 the centre of the bounding box; k >= 2 the best fit with fewer points plus copies
+// of the point nearest the worst vertex (so the volume never grows with k), and for k = 2, 4, 8
+// the principal axis / rectangle / box of half the vertices' extent. A move straight towards the
+// vertex that sets the radius joins the axis and random moves. The final radius is recomputed
 // by an independent exact rule (nearest of all triangles, segments and points of P for a vertex
 // outside P) plus a 1 nm margin, so containment does not depend on the search's hull.
 #include <algorithm>
@@ -32,7 +33,7 @@ namespace {
 using detail::SmallHull;
 constexpr double kRadiusMargin = 1e-9;   // [m] added to the fitted radius
 constexpr double kFirstStep = 0.25;      // first step, relative to the vertices' extent
-constexpr double kLastStep = 1e-3;       // last step, relative
+constexpr double kLastStep = 2e-3;       // last step, relative
 constexpr int kMaxSweepsPerStep = 8;
 constexpr int kRandomDirections = 1;
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -126,14 +127,19 @@ class Fitter {
     if (!hull_.valid() || hull_.volume() >= bound) return kInf;
     const double r_limit = bound == kInf ? kInf : hull_.radiusForVolume(bound, 0.0);
     double r = 0.0;
+    std::size_t worst = 0;
     for (std::size_t n = 0; n < order_.size(); ++n) {
       const double d = hull_.distance(v_[order_[n]]);
       if (d > r_limit) {
         std::rotate(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(n), order_.begin() + static_cast<std::ptrdiff_t>(n) + 1);
         return kInf;
       }
-      r = std::max(r, d);
+      if (d > r) {
+        r = d;
+        worst = n;
+      }
     }
+    std::swap(order_[0], order_[worst]);  // the vertex that sets the radius is checked first
     *radius = r;
     return hull_.grownVolume(r);
   }
@@ -164,11 +170,15 @@ class Fitter {
           dirs_.push_back(-d);
         }
         bool improved = false;
-        // One point at a time, then all points together (translation).
+        // One point at a time (also straight towards the vertex that sets the radius), then all
+        // points together (translation).
+        const Eigen::Vector3d worst = v_[order_[0]];
         for (std::size_t i = 0; i <= P.size(); ++i) {
           if (i == P.size() && P.size() == 1) break;
           for (const Eigen::Vector3d& d : dirs_)
             improved |= tryMove([&](std::vector<Eigen::Vector3d>& Q) { move(Q, i, step * d); });
+          if (i < P.size() && (worst - P[i]).norm() > step)
+            improved |= tryMove([&](std::vector<Eigen::Vector3d>& Q) { move(Q, i, step * (worst - Q[i]).normalized()); });
         }
         // Stretch or shrink the point set along one axis, or all three (ties between
         // opposite vertices defeat single-point moves).
@@ -275,19 +285,32 @@ SsvFit fitSsv(std::span<const Eigen::Vector3d> points, std::int32_t max_points, 
   const double extent = std::max(2.0 * frame.half_extent.maxCoeff(), 1e-12);
   Fitter fitter(v_F, extent, seed);
 
-  std::vector<std::vector<Eigen::Vector3d>> best_P;
+  // k = 1..4 in turn (each from the best k - 1), then k = max_points (from the best 4 and, for 8,
+  // the box). The k in between are searched only when max_points beats 4 by more than the k
+  // rule's tolerance; otherwise the rule picks k <= 4 whatever they give, and they keep 4's fit.
+  std::vector<std::vector<Eigen::Vector3d>> best_P(static_cast<std::size_t>(max_points));
   SsvFit fit;
-  for (int k = 1; k <= max_points; ++k) {
+  fit.volume_by_k.assign(static_cast<std::size_t>(max_points), kInf);
+  std::vector<int> order;
+  for (int k = 1; k <= std::min(4, max_points); ++k) order.push_back(k);
+  if (max_points > 4) order.push_back(max_points);
+  auto fitK = [&](int k, int from) {
     std::vector<std::vector<Eigen::Vector3d>> seeds;
     if (k == 1) {
       seeds.push_back({Eigen::Vector3d::Zero()});
     } else {
-      std::vector<Eigen::Vector3d> warm = best_P.back();
+      std::vector<Eigen::Vector3d> warm = best_P[from - 1];
+      while (static_cast<int>(warm.size()) < k) {
+        const Eigen::Vector3d& worst = fitter.vertices()[fitter.worstVertex(warm)];
+        const auto nearest = std::min_element(warm.begin(), warm.end(), [&](const auto& a, const auto& b) {
+          return (a - worst).squaredNorm() < (b - worst).squaredNorm();
+        });
+        warm.push_back(*nearest);
+      }
       const Eigen::Vector3d& worst = fitter.vertices()[fitter.worstVertex(warm)];
       const auto nearest = std::min_element(warm.begin(), warm.end(), [&](const auto& a, const auto& b) {
         return (a - worst).squaredNorm() < (b - worst).squaredNorm();
       });
-      warm.push_back(*nearest);
       seeds.push_back(warm);
       if (k == 2 || k == 4 || k == 8) seeds.push_back(structuredSeed(k, frame.half_extent));
     }
@@ -297,13 +320,25 @@ SsvFit fitSsv(std::span<const Eigen::Vector3d> points, std::int32_t max_points, 
       const double v = fitter.search(P);
       if (v < best) best = v, chosen = P;
     }
-    if (!best_P.empty() && best > fit.volume_by_k.back()) {  // never worse than k - 1 (+ a duplicate)
-      chosen = best_P.back();
-      chosen.push_back(chosen.back());
-      best = fit.volume_by_k.back();
+    if (k > 1 && best > fit.volume_by_k[from - 1]) {  // never worse than `from` (+ duplicates)
+      chosen = best_P[from - 1];
+      while (static_cast<int>(chosen.size()) < k) chosen.push_back(chosen.back());
+      best = fit.volume_by_k[from - 1];
     }
-    best_P.push_back(chosen);
-    fit.volume_by_k.push_back(best);
+    best_P[k - 1] = chosen;
+    fit.volume_by_k[k - 1] = best;
+  };
+  for (std::size_t n = 0; n < order.size(); ++n) fitK(order[n], n == 0 ? 1 : order[n - 1]);
+  if (max_points > 5) {
+    const bool search_between = fit.volume_by_k[max_points - 1] < fit.volume_by_k[3] / (1.0 + kFitVolumeTolerance);
+    for (int k = 5; k < max_points; ++k) {
+      if (search_between) {
+        fitK(k, k - 1);
+      } else {
+        best_P[k - 1] = best_P[3];
+        fit.volume_by_k[k - 1] = fit.volume_by_k[3];
+      }
+    }
   }
   const double best_volume = *std::min_element(fit.volume_by_k.begin(), fit.volume_by_k.end());
   std::size_t k = 0;
