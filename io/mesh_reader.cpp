@@ -1,14 +1,19 @@
 // Collision meshes with assimp (Debian libassimp-dev): STL (ASCII, binary), COLLADA, OBJ and
 // whatever else assimp reads. Every mesh of the node tree, in the root node's frame.
-// COLLADA's <up_axis> is ignored (assimp would rotate Y_UP files into its own convention; URDF
-// tools such as RViz and MoveIt's geometric_shapes read the vertices as they are); its <unit> is
+// COLLADA's <up_axis> is honoured by turning the file's up axis into +z, the URDF convention
+// (Y_UP: +90 deg about x; X_UP: -90 deg about y), as Gazebo does; assimp's own up-axis handling
+// (which leaves Y_UP alone and turns Z_UP files to y-up) is switched off. iCub's Y_UP meshes
+// only line up with their links this way (its shanks point from knee to ankle). <unit> is
 // applied by assimp through the root transform.
+#include <cctype>
 #include <cmath>
 
 #include <assimp/Importer.hpp>
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+
+#include <tinyxml2.h>
 
 #include "sca/errors.hpp"
 #include "sca/mesh.hpp"
@@ -39,6 +44,22 @@ void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& X_pare
   for (unsigned c = 0; c < node.mNumChildren; ++c) collect(scene, *node.mChildren[c], X, file, scale, out);
 }
 
+/// Rotation taking a COLLADA file's <asset><up_axis> to +z (identity for other formats).
+aiMatrix4x4 upAxisToZ(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".dae") return aiMatrix4x4();
+  tinyxml2::XMLDocument doc;
+  if (doc.LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS) return aiMatrix4x4();  // assimp reports it
+  const tinyxml2::XMLElement* root = doc.FirstChildElement("COLLADA");
+  const tinyxml2::XMLElement* asset = root ? root->FirstChildElement("asset") : nullptr;
+  const tinyxml2::XMLElement* up = asset ? asset->FirstChildElement("up_axis") : nullptr;
+  const std::string axis = up && up->GetText() ? up->GetText() : "Y_UP";  // COLLADA's default
+  if (axis == "Y_UP") return aiMatrix4x4(1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1);  // y -> z
+  if (axis == "X_UP") return aiMatrix4x4(0, 0, -1, 0, 0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1);  // x -> z
+  return aiMatrix4x4();
+}
+
 }  // namespace
 
 TriangleMesh loadCollisionMesh(const std::filesystem::path& path, const Eigen::Vector3d& scale) {
@@ -50,7 +71,7 @@ TriangleMesh loadCollisionMesh(const std::filesystem::path& path, const Eigen::V
   if (!scene || !scene->mRootNode)
     throw ModelError(file + ": cannot read the mesh: " + std::string(importer.GetErrorString()));
   TriangleMesh mesh;
-  collect(*scene, *scene->mRootNode, aiMatrix4x4(), file, scale, mesh);
+  collect(*scene, *scene->mRootNode, upAxisToZ(path), file, scale, mesh);
   if (mesh.triangles.empty()) throw ModelError(file + ": the mesh has no triangles");
   return mesh;
 }

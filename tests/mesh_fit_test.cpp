@@ -2,6 +2,9 @@
 // and Monte Carlo, hull distances against closed forms, fits of analytic shapes, and every vertex
 // of the bundled real meshes (Panda STL, iCub DAE) contained, checked by the reference GJK.
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <filesystem>
 #include <numbers>
 #include <random>
@@ -10,6 +13,7 @@
 
 #include "reference/distance/gjk.hpp"
 #include "sca/mesh.hpp"
+#include "sca/model_io.hpp"
 #include "support/test_support.hpp"
 
 namespace sca {
@@ -156,6 +160,61 @@ TEST(FitSsv, EveryVertexOfEveryBundledRealMeshContained) {
     EXPECT_GE(fit.points.size(), 1u);
     EXPECT_LE(fit.points.size(), 8u);
   }
+}
+
+}  // namespace
+}  // namespace sca
+
+namespace sca {
+namespace {
+
+/// results/models.md: per bundled real robot and fitted volume, the fit and its containment
+/// check (reference GJK, every mesh vertex). Written when SCA_WRITE_RESULTS=1; always checked.
+TEST(FitSsv, ResultsTableOfBundledRealRobots) {
+  std::string table =
+      "# Fitted swept-sphere volumes of the bundled real robots\n\n"
+      "Written by `SCA_WRITE_RESULTS=1 build/release/tests/mesh_fit_test --gtest_filter=FitSsv.ResultsTable*`.\n"
+      "Each mesh link of the URDF, loaded without an SSV file (`sca::loadModel`, k <= 8, seed 1): the\n"
+      "generating points k, the radius r, the fitted volume over the volume of the mesh's convex hull\n"
+      "(both in m^3, Steiner's formula for the fit, qhull for the hull), and the largest containment\n"
+      "violation max over every mesh vertex of (distance to the hull of the points - r), measured by the\n"
+      "reference GJK (must be <= 0; the fit adds a 1 nm margin to r).\n\n";
+  for (const auto& [robot, urdf] :
+       {std::pair{"erd_panda", "erd_panda/example-robot-data/robots/panda_description/urdf/panda.urdf"},
+        std::pair{"icub", "icub/example-robot-data/robots/icub_description/robots/icub_reduced.urdf"}}) {
+    LoadOptions o;
+    o.use_environment = false;
+    const Model m = loadModel(test::modelsDir() / urdf, o);
+    table += "## " + std::string(robot) + " (`models/" + urdf + "`)\n\n| volume | mesh | k | r [m] | fitted / hull volume | largest violation [m] |\n|---|---|---:|---:|---:|---:|\n";
+    double ratio_sum = 0.0, points = 0.0;
+    int n = 0;
+    for (const auto& v : m.volumes) {
+      if (v.mesh_path.empty()) continue;
+      const TriangleMesh mesh = loadCollisionMesh(v.mesh_path, v.mesh_scale);
+      std::vector<Eigen::Vector3d> p_L;
+      for (const auto& p : mesh.vertices) p_L.push_back(v.X_LM * p);
+      const double hull = convexHull(p_L).volume;
+      const double fitted = ssvVolume(v.p_L, v.radius);
+      SsvFit as_fit;
+      as_fit.points = v.p_L;
+      as_fit.radius = v.radius;
+      const double violation = largestViolation(as_fit, p_L);
+      EXPECT_LE(violation, 0.0) << v.name;
+      char row[256];
+      std::snprintf(row, sizeof row, "| %s | %s | %zu | %.4f | %.3g / %.3g = %.2f | %.1e |\n", v.name.c_str(),
+                    v.mesh_path.filename().string().c_str(), v.p_L.size(), v.radius, fitted, hull, fitted / hull, violation);
+      table += row;
+      ratio_sum += fitted / hull;
+      points += static_cast<double>(v.p_L.size());
+      ++n;
+    }
+    char summary[160];
+    std::snprintf(summary, sizeof summary, "\n%d volumes, %.1f points per volume on average, mean fitted / hull volume %.2f.\n\n", n,
+                  points / n, ratio_sum / n);
+    table += summary;
+  }
+  if (const char* w = std::getenv("SCA_WRITE_RESULTS"); w && std::string(w) == "1")
+    std::ofstream(fs::path(SCA_SOURCE_DIR) / "results/models.md") << table;
 }
 
 }  // namespace

@@ -22,8 +22,8 @@ struct TriangleMesh {
 };
 
 /// Read STL (ASCII or binary), COLLADA (.dae) or Wavefront OBJ with assimp: every mesh of the
-/// file's node tree in the root's frame (COLLADA's up_axis is ignored, as ROS tools do; its
-/// <unit> is applied), each vertex multiplied component-wise by `scale` (URDF <mesh scale>).
+/// file's node tree in the root's frame (a COLLADA file's up_axis turned to +z and its <unit>
+/// applied), each vertex multiplied component-wise by `scale` (URDF <mesh scale>).
 /// @throws ModelError naming the file: unreadable, no triangles, a non-finite vertex.
 TriangleMesh loadCollisionMesh(const std::filesystem::path& path, const Eigen::Vector3d& scale = Eigen::Vector3d::Ones());
 
