@@ -11,8 +11,8 @@
 
 namespace sca::detail {
 namespace {
-
 constexpr double kRelativeEps = 1e-9;  // length tolerance, relative to the points' extent
+}  // namespace
 
 double pointSegmentDistance(const Eigen::Vector3d& x, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   const Eigen::Vector3d ab = b - a;
@@ -20,8 +20,6 @@ double pointSegmentDistance(const Eigen::Vector3d& x, const Eigen::Vector3d& a, 
   const double t = len2 > 0.0 ? std::clamp((x - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
   return (a + t * ab - x).norm();
 }
-
-}  // namespace
 
 std::vector<int> planarHull(std::span<const Eigen::Vector3d> points, std::span<const int> indices,
                             const Eigen::Vector3d& normal, double eps) {

@@ -12,6 +12,9 @@
 
 namespace sca::detail {
 
+/// Distance from x to the segment [a, b] (a point when a == b).
+double pointSegmentDistance(const Eigen::Vector3d& x, const Eigen::Vector3d& a, const Eigen::Vector3d& b);
+
 /// Indices (into `points`) of the convex polygon of coplanar points, counter-clockwise seen
 /// from +normal, collinear points dropped (monotone chain). `eps` is a length tolerance.
 std::vector<int> planarHull(std::span<const Eigen::Vector3d> points, std::span<const int> indices,

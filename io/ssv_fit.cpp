@@ -30,6 +30,7 @@
 namespace sca {
 namespace {
 
+using detail::pointSegmentDistance;
 using detail::SmallHull;
 constexpr double kRadiusMargin = 1e-9;   // [m] added to the fitted radius
 constexpr double kFirstStep = 0.25;      // first step, relative to the vertices' extent
@@ -58,13 +59,6 @@ double pointTriangleDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
   if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b) - p).norm();
   const double denom = 1.0 / (va + vb + vc);
   return (a + ab * (vb * denom) + ac * (vc * denom) - p).norm();
-}
-
-double pointSegmentDistance(const Eigen::Vector3d& x, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  const Eigen::Vector3d ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0.0 ? std::clamp((x - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - x).norm();
 }
 
 /// Distance of a point x outside conv(P) by a rule independent of SmallHull's facets: the nearest

@@ -34,7 +34,7 @@ std::string model(const std::string& name) { return (sca::test::modelsDir() / na
 TEST(Cli, HelpOnEverySubcommand) {
   const CliRun top = run("--help");
   EXPECT_EQ(top.status, 0);
-  for (const std::string cmd : {"info", "pose", "dynamics", "distance", "cycle"}) {
+  for (const std::string cmd : {"info", "pose", "dynamics", "distance", "cycle", "fit"}) {
     EXPECT_NE(top.out.find(cmd), std::string::npos) << top.out;
     const CliRun r = run(cmd + " --help");
     EXPECT_EQ(r.status, 0) << cmd;
@@ -124,6 +124,37 @@ TEST(Cli, CycleOnArmsCrossedGivesFiniteTorquesWithActivePairs) {
   EXPECT_EQ(r.out.find("null"), std::string::npos) << "a non-finite number was printed";
   const CliRun bad = run("cycle " + model("justin") + " --qd 1,2");
   EXPECT_EQ(bad.status, 2) << bad.out;
+}
+
+}  // namespace
+
+namespace {
+
+// Issue 8: real robots as published, `sca fit`, the model options of every command.
+TEST(Cli, RealRobotsRunWithoutHandWrittenFilesAndFitWritesALoadableSsvFile) {
+  const CliRun info = run("info " + model("icub") + " --json");
+  ASSERT_EQ(info.status, 0) << info.out;
+  EXPECT_NE(info.out.find("\"warnings\":[{"), std::string::npos);
+  EXPECT_NE(info.out.find("\"kind\":\"inertia_repaired\""), std::string::npos);
+  EXPECT_NE(info.out.find("\"source\":\"fit:package://example-robot-data/"), std::string::npos);
+  EXPECT_EQ(run("distance " + model("erd_panda")).status, 0);
+  EXPECT_EQ(run("cycle " + model("erd_panda")).status, 0);
+  const CliRun strict = run("info " + model("icub") + " --strict-inertia");
+  EXPECT_EQ(strict.status, 1);
+  EXPECT_NE(strict.out.find("icub_reduced.urdf:"), std::string::npos) << strict.out;
+  EXPECT_EQ(run("info " + model("erd_panda") + " --package-path ''").status, 2);
+  EXPECT_EQ(run("fit " + model("erd_panda") + " --max-points 0").status, 2);
+
+  const auto dir = sca::test::scratchDir("cli_fit");
+  std::filesystem::copy(sca::test::modelsDir() / "erd_panda", dir / "erd_panda", std::filesystem::copy_options::recursive);
+  const auto urdf = dir / "erd_panda/example-robot-data/robots/panda_description/urdf/panda.urdf";
+  const auto ssv = dir / "erd_panda/example-robot-data/robots/panda_description/urdf/panda.ssv.yaml";
+  const CliRun fit = run("fit " + urdf.string() + " --max-points 3 --out " + ssv.string());
+  ASSERT_EQ(fit.status, 0) << fit.out;
+  const CliRun again = run("info " + urdf.string() + " --json");
+  ASSERT_EQ(again.status, 0) << again.out;
+  EXPECT_EQ(again.out.find("\"source\":\"fit:"), std::string::npos) << "the written SSV file covers every mesh link";
+  EXPECT_NE(again.out.find("\"source\":\"ssv\""), std::string::npos);
 }
 
 }  // namespace
