@@ -141,7 +141,8 @@ int main(int argc, char** argv) {
     if (pthread_setaffinity_np(pthread_self(), sizeof(set), &set) != 0)
       std::cerr << argv[0] << ": cannot pin to CPU " << cpu << " (running unpinned)\n";
   }
-  const sca::bench::BenchContext& ctx = sca::bench::initialize(&argc, argv);
+  // The standard workload: the first model of the list (the Justin-like model unless --sca_model).
+  const sca::bench::BenchContext& ctx = sca::bench::initialize(&argc, argv).front();
   std::vector<unsigned char> flush_buffer(std::max<std::size_t>(flush_bytes, 64));
   std::vector<Run> runs;
   for (const bool flush : {false, true}) {
