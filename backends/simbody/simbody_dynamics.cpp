@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "backends/simbody/body_specs.hpp"
 #include "backends/simbody/simtk_system.hpp"
 #include "sca/dynamics.hpp"
 #include "src/registry.hpp"
@@ -15,33 +16,9 @@
 namespace sca {
 namespace {
 
-std::vector<simtk::BodySpec> bodySpecs(const Model& model) {
-  const Kinematics& k = model.kinematics;
-  std::vector<simtk::BodySpec> bodies(k.links.size());
-  for (std::size_t l = 0; l < k.links.size(); ++l) {
-    const Inertia& I = k.links[l].inertia;
-    bodies[l].mass = I.mass;
-    bodies[l].p_L_com = I.p_L_com;
-    bodies[l].I_com_L = I.I_com_L;
-  }
-  for (const Joint& joint : k.joints) {
-    simtk::BodySpec& b = bodies[joint.child_link];
-    switch (joint.type) {
-      case JointType::kFixed: b.joint = simtk::BodySpec::Joint::kFixed; break;
-      case JointType::kRevolute: b.joint = simtk::BodySpec::Joint::kRevolute; break;
-      case JointType::kPrismatic: b.joint = simtk::BodySpec::Joint::kPrismatic; break;
-    }
-    b.parent = joint.parent_link;
-    b.X_PJ = joint.X_PJ;
-    b.axis_J = joint.axis_J;
-    b.q_index = joint.q_index;
-  }
-  return bodies;
-}
-
 class SimbodyDynamics final : public DynamicsBackend {
  public:
-  explicit SimbodyDynamics(const Model& model) : system_(bodySpecs(model), model.params.gravity_W, model.dof()) {}
+  explicit SimbodyDynamics(const Model& model) : system_(simtk::bodySpecs(model), model.params.gravity_W, model.dof()) {}
 
   std::string_view name() const override { return "simbody"; }
   bool allocationFree() const override { return false; }

@@ -24,6 +24,7 @@
 #endif
 
 #include "backends/simbody/simtk_system.hpp"
+#include "backends/simbody/simtk_tree.hpp"
 
 #include <Simbody.h>
 
@@ -70,17 +71,13 @@ struct System::Impl {
   SimTK::Matrix M, JS;
 };
 
-System::System(const std::vector<BodySpec>& bodies, const Eigen::Vector3d& gravity_W, int dof)
-    : impl_(std::make_unique<Impl>()) {
-  Impl& s = *impl_;
-  s.dof = dof;
-  SimTK::Force::UniformGravity(s.forces, s.matter, toSimTK(gravity_W));
-
+Tree addTree(SimTK::SimbodyMatterSubsystem& matter, const std::vector<BodySpec>& bodies, int dof) {
   // The root link is Ground; its inertia never moves and does not enter M or g.
-  s.body_of_link.assign(bodies.size(), SimTK::GroundIndex);
+  Tree tree;
+  tree.body_of_link.assign(bodies.size(), SimTK::GroundIndex);
+  tree.mobod_of_dof.resize(dof);
   std::vector<SimTK::MobilizedBody> mobod_of_link(bodies.size());
-  std::vector<SimTK::MobilizedBody> mobod_of_dof(dof);
-  mobod_of_link[0] = s.matter.updGround();
+  mobod_of_link[0] = matter.updGround();
   for (std::size_t k = 1; k < bodies.size(); ++k) {
     const BodySpec& b = bodies[k];
     SimTK::MobilizedBody& parent = mobod_of_link[b.parent];
@@ -101,25 +98,40 @@ System::System(const std::vector<BodySpec>& bodies, const Eigen::Vector3d& gravi
         mobod_of_link[k] = SimTK::MobilizedBody::Weld(parent, X_PJ, body, SimTK::Transform());
         break;
     }
-    s.body_of_link[k] = mobod_of_link[k].getMobilizedBodyIndex();
-    if (b.q_index >= 0) mobod_of_dof.at(b.q_index) = mobod_of_link[k];
+    tree.body_of_link[k] = mobod_of_link[k].getMobilizedBodyIndex();
+    if (b.q_index >= 0) tree.mobod_of_dof.at(b.q_index) = mobod_of_link[k];
   }
+  return tree;
+}
+
+void mapDofs(const SimTK::State& state, const Tree& tree, int dof, std::vector<SimTK::QIndex>& q_of_dof,
+             std::vector<SimTK::UIndex>& u_of_dof) {
+  if (state.getNU() != dof || state.getNQ() != dof)
+    throw std::invalid_argument("simbody backend: the model maps to " + std::to_string(state.getNU()) +
+                                " mobilities, expected " + std::to_string(dof));
+  q_of_dof.resize(dof);
+  u_of_dof.resize(dof);
+  for (int i = 0; i < dof; ++i) {
+    const SimTK::MobilizedBody& m = tree.mobod_of_dof[i];
+    if (m.getNumQ(state) != 1 || m.getNumU(state) != 1)
+      throw std::invalid_argument("simbody backend: dof " + std::to_string(i) + " has no single q and u");
+    q_of_dof[i] = m.getFirstQIndex(state);
+    u_of_dof[i] = m.getFirstUIndex(state);
+  }
+}
+
+System::System(const std::vector<BodySpec>& bodies, const Eigen::Vector3d& gravity_W, int dof)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  s.dof = dof;
+  SimTK::Force::UniformGravity(s.forces, s.matter, toSimTK(gravity_W));
+  const Tree tree = addTree(s.matter, bodies, dof);
+  s.body_of_link = tree.body_of_link;
 
   s.system.realizeTopology();
   s.state = s.system.getDefaultState();
   s.system.realizeModel(s.state);
-  if (s.state.getNU() != dof || s.state.getNQ() != dof)
-    throw std::invalid_argument("simbody backend: the model maps to " + std::to_string(s.state.getNU()) +
-                                " mobilities, expected " + std::to_string(dof));
-  s.q_of_dof.resize(dof);
-  s.u_of_dof.resize(dof);
-  for (int i = 0; i < dof; ++i) {
-    const SimTK::MobilizedBody& m = mobod_of_dof[i];
-    if (m.getNumQ(s.state) != 1 || m.getNumU(s.state) != 1)
-      throw std::invalid_argument("simbody backend: dof " + std::to_string(i) + " has no single q and u");
-    s.q_of_dof[i] = m.getFirstQIndex(s.state);
-    s.u_of_dof[i] = m.getFirstUIndex(s.state);
-  }
+  mapDofs(s.state, tree, dof, s.q_of_dof, s.u_of_dof);
   s.state.updU() = 0.0;  // g(q) is evaluated at rest
   s.zero_udot.resize(dof);
   s.zero_udot = 0.0;

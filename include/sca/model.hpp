@@ -135,6 +135,10 @@ struct AvoidanceParameters {
   Eigen::Vector3d gravity_W = Eigen::Vector3d(0.0, 0.0, -9.81);  ///< [m/s^2]
   /// Deviation from (17), off by default: keep the coupling J_i M^-1 J_j^T (DESIGN.md).
   bool coupled_reflected_mass = false;
+  /// The reconstructed emergency logic (37): F_max within d_ke, brakes at d_os and d_geom. On by
+  /// default; off only to measure what it adds (sca simulate's campaign), then every pair gets
+  /// the normal field (15) and only bad input engages the brakes.
+  bool emergency_logic = true;
 };
 
 /// A named joint configuration from the SRDF (<group_state>); joints it does not mention are 0.

@@ -410,6 +410,11 @@ STATES = {
                        {"left_arm_joint1": 1.51, "left_arm_joint2": 0.95, "left_arm_joint3": -1.35,
                         "left_arm_joint4": 2.03, "right_arm_joint1": -1.15, "right_arm_joint2": 1.17,
                         "right_arm_joint3": 1.05, "right_arm_joint4": 1.79}),
+    "arms_in_front": ("paper Fig. 7 left, start of the throw (sca simulate): both arms in front of the chest, "
+                      "right as in hands_together, left hand 0.20 m from the right hand (outside d_start)",
+                      {"left_arm_joint1": 1.45, "left_arm_joint2": 0.95, "left_arm_joint3": -1.2,
+                       "left_arm_joint4": 1.6, "right_arm_joint1": -1.15, "right_arm_joint2": 1.17,
+                       "right_arm_joint3": 1.05, "right_arm_joint4": 1.79}),
     "torso_bent": ("torso bent forward over the platform, head tilted down, arms relaxed, legs spread",
                    dict(torso_joint2=0.8, torso_joint3=-0.3, neck_tilt_joint=0.5, leg_fl_joint=-0.4,
                         leg_fr_joint=0.4, leg_rl_joint=0.4, leg_rr_joint=-0.4,

@@ -122,7 +122,10 @@ CycleMode ReferencePipeline::step(const CycleInput& in, CycleOutput& out) {
     r.e_pair = pairKineticEnergy(d_dot_a, d_dot_b, inv_m_a, inv_m_b);
     r.d_ke = kineticEnergyDistance(r.e_pair, field);
     r.d_os = overshootDistance(d_dot_a, d_dot_b, p.d_os);
-    r.action = emergencyAction(d, isApproaching(d_dot_a, d_dot_b), r.d_ke, r.d_os, p.d_geom, p.d_start);
+    // params.emergency_logic = false (simulation comparisons only): fields (15) alone.
+    r.action = p.emergency_logic
+                   ? emergencyAction(d, isApproaching(d_dot_a, d_dot_b), r.d_ke, r.d_os, p.d_geom, p.d_start)
+                   : (d > p.d_start ? PairAction::kOutside : PairAction::kField);
     if (r.action == PairAction::kBrakeGeometric && stop == StopReason::kNone)
       stop = StopReason::kGeometricDistance;
     if (r.action == PairAction::kBrakeOvershoot && stop == StopReason::kNone)

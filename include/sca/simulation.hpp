@@ -1,0 +1,233 @@
+#pragma once
+/// @file
+/// The controller in closed loop on a simulated robot (paper Section V): Simbody forward dynamics
+/// of the same Model, integrated with error control between control ticks, the Pipeline at
+/// cycle_period with zero-order hold, brakes with a bounded torque, and a collision monitor that
+/// evaluates every checked pair with the reference distance backend every control cycle.
+///
+/// Scenarios: `throw` (Fig. 7, Fig. 8), `emergency` (more kinetic energy than the field holds),
+/// and a Monte Carlo `campaign` of random throws. `sca simulate` (tools/cmd_simulate.cpp) is the
+/// command line over this API; sim/README.md describes the model of the robot and what is
+/// measured.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sca/model.hpp"
+#include "sca/pipeline.hpp"
+
+namespace sca {
+
+struct SimulationOptions {
+  std::string implementation = "reference";  ///< Pipeline core: "reference" or "optimized"
+  /// Relative accuracy of Simbody's RungeKuttaMersonIntegrator (error control per step).
+  double integrator_accuracy = 1e-9;
+  /// Brake torque of every joint once the controller engages the brakes [N m] (or [N] on a
+  /// prismatic joint), capped at the joint's URDF effort limit (the default is above every
+  /// effort limit of models/justin, so each joint brakes with its rated torque: 176, 176, 100,
+  /// 100, 100, 38, 38 N m on an arm). The joint decelerates with it until it stops, then it is
+  /// locked.
+  double brake_torque = 200.0;
+  double brake_speed_band = 0.01;  ///< [rad/s] the brake torque is viscous below this speed
+  /// Joint servo of position-controlled joints following q_d (31): tau = K (q_d - q) - D q_dot,
+  /// D = 2 sqrt(K * M_ii) (critically damped about the joint's own inertia).
+  double servo_stiffness = 5e3;  ///< [N m / rad]
+  /// false: the reconstructed (37) is off (AvoidanceParameters::emergency_logic), fields only.
+  bool emergency_logic = true;
+  bool record = true;  ///< keep per-cycle traces (RunResult::cycles, pairs, q); off in campaigns
+  /// Fault injection: the measured q handed to the controller holds a NaN in the one cycle that
+  /// starts at or after this time [s] (negative: never). The simulation itself stays finite.
+  double inject_nan_at = -1.0;
+  /// Stop the run this long after every joint has come to rest under the brakes [s].
+  double after_stop = 0.05;
+};
+
+/// Initial state and which joints move. Joints not in free_dofs are locked at q0 (welded: the
+/// simulated and the controlled model both have only the free joints, see lockJoints()).
+struct Scenario {
+  std::string name;                    ///< e.g. "throw"; names the output files
+  Eigen::VectorXd q0, qd0;             ///< model.dof() entries; qd0 is 0 on locked joints
+  std::vector<std::int32_t> free_dofs; ///< q indices of the joints that move, ascending
+  double zeta = 0.7;                   ///< zeta_1 = zeta_2 of (28) for this run
+  double duration = 1.0;               ///< simulated time [s]
+};
+
+/// One control cycle as recorded (units SI).
+struct CycleRecord {
+  double time = 0.0;
+  double kinetic_energy = 0.0;  ///< of the simulated robot [J]
+  double field_energy = 0.0;    ///< sum of E_rep(d) (14) over the pairs with a field [J]
+  double gravity_energy = 0.0;  ///< potential of gravity (Simbody's zero) [J]
+  CycleMode mode = CycleMode::kNormal;
+};
+
+/// Per-cycle values of one volume pair that entered d_start at least once.
+struct PairTrace {
+  VolumeIndex volume_a = kNoIndex, volume_b = kNoIndex;
+  std::vector<double> d;       ///< distance (3) [m]
+  std::vector<double> d_dot;   ///< d_dot = d_dot_j - d_dot_i (23) [m/s]
+  std::vector<double> F_rep;   ///< repulsive force applied, (15) or F_max [N]
+  std::vector<double> F_damp;  ///< damping force along e, -c d_dot (28) [N]; > 0 repels
+  std::vector<double> E_pair;  ///< (33) [J]
+  std::vector<double> d_ke;    ///< (36) [m]
+  std::vector<double> d_os;    ///< IV.G.2 [m]
+  std::vector<PairAction> action;
+  double min_distance = 0.0;   ///< [m]
+  double min_distance_time = 0.0;
+  bool inside_at_start = false;  ///< d <= d_start at t = 0
+  double max_F_rep_jump = 0.0, max_F_damp_jump = 0.0;  ///< see RunResult
+  double max_F_rep_slope_jump = 0.0, max_F_damp_slope_jump = 0.0;
+};
+
+struct CollisionEvent {
+  double time = 0.0;           ///< first cycle with d < 0 [s]
+  VolumeIndex volume_a = kNoIndex, volume_b = kNoIndex;
+  double distance = 0.0;       ///< d at that cycle [m]
+};
+
+struct RunResult {
+  std::string scenario;
+  std::string implementation;
+  double zeta = 0.0;
+  bool emergency_logic = true;
+  double duration = 0.0;  ///< simulated [s]
+  std::size_t cycles = 0;
+  double initial_kinetic_energy = 0.0;  ///< [J]
+  double E_rep0 = 0.0;                  ///< E_rep(0) = F_max d_start / 3 of the crucial pair [J]
+
+  double min_distance = 0.0;  ///< over all checked pairs and all cycles [m]
+  VolumeIndex min_distance_a = kNoIndex, min_distance_b = kNoIndex;
+  double min_distance_time = 0.0;
+  std::vector<CollisionEvent> collisions;  ///< one per pair and entry into d < 0
+
+  /// Most crucial pair among the pairs the motion brings into the field (d > d_start at the
+  /// start): the largest share of its field energy used, E_rep(d_min)/E_rep(0) =
+  /// ((d_start - d_min)/d_start)^3 (14); paper: 25.2 % for left hand / right hand at 0.28 s.
+  /// Pairs already inside d_start at the start (e.g. forearm / hand of one arm) are left out:
+  /// their field is loaded before the throw.
+  VolumeIndex crucial_a = kNoIndex, crucial_b = kNoIndex;
+  double crucial_pair_energy_share = 0.0;
+  double crucial_pair_time = 0.0;  ///< time of that pair's minimum distance [s]
+  double max_energy_share_any_pair = 0.0;  ///< the same share over every pair
+  std::size_t relevant_pairs = 0;  ///< pairs that got a field in some cycle; paper: 14
+  std::size_t pairs_in_field_at_start = 0;  ///< of those, inside d_start at t = 0
+  bool max_force_applied = false;  ///< (37.3) was active in some cycle
+
+  bool brakes_engaged = false;
+  double brake_time = 0.0;                 ///< [s]
+  StopReason brake_reason = StopReason::kNone;
+  VolumeIndex brake_a = kNoIndex, brake_b = kNoIndex;  ///< the pair that triggered (37.1/2)
+  double brake_distance = 0.0;   ///< that pair's d when the brakes engaged [m]
+  double brake_d_os = 0.0;       ///< its d_os then [m]
+  double brake_overshoot = 0.0;  ///< brake_distance - its minimum distance afterwards [m]
+  double brake_margin = 0.0;     ///< brake_d_os - brake_overshoot [m]; >= 0: within d_os
+  double min_distance_after_brake = 0.0;  ///< over all pairs [m]
+  double stop_time = -1.0;       ///< all joints at rest under the brakes [s]; -1: never
+  bool integrator_failed = false;
+  std::string integrator_error;  ///< Simbody's message when it failed
+
+  /// Largest rise of E_kin + E_field between any two cycles t1 < t2 [J] (0: never increased).
+  double total_energy_max_rise = 0.0;
+  /// Largest |E_kin + E_field - its initial value| [J].
+  double total_energy_max_deviation = 0.0;
+  /// Integrator check: largest |sum over cycles of dE_mech - tau_held . dq| with E_mech =
+  /// E_kin + E_gravity, exact for torques held constant over a cycle (cycles without brakes
+  /// or servos) [J].
+  double energy_balance_error = 0.0;
+  /// Continuity of the forces over the pairs the motion brings into the field, before any
+  /// braking: largest first difference per cycle [N] (continuity) and largest second difference
+  /// [N] (a C1 signal has second differences O(dt^2), a kink O(dt)). PairTrace has them per pair.
+  double max_F_rep_jump = 0.0, max_F_damp_jump = 0.0;
+  double max_F_rep_slope_jump = 0.0, max_F_damp_slope_jump = 0.0;
+
+  double wall_time = 0.0;         ///< [s]
+  double real_time_factor = 0.0;  ///< simulated time / wall time
+  long integrator_steps = 0;
+
+  // Traces (SimulationOptions::record).
+  std::vector<CycleRecord> cycle_records;
+  std::vector<Eigen::VectorXd> q;  ///< measured q (all model.dof() joints) per cycle
+  std::vector<PairTrace> pairs;    ///< every pair that entered d_start, ordered by min distance
+};
+
+/// Simulates one scenario. @throws std::invalid_argument for a scenario that does not fit the
+/// model or an unknown implementation; never during the run (an integrator failure ends the run
+/// with integrator_failed).
+RunResult simulate(const Model& model, const Scenario& scenario, const SimulationOptions& options = {});
+
+/// The model with every joint not in free_dofs turned into a fixed joint at its value in q
+/// (X_PJ <- X_PJ * motion(q)), and with the volume pairs whose distance no longer depends on
+/// the configuration (both volumes on one rigid group of links) excluded, reason "rigid".
+/// Named configurations are dropped. @throws std::invalid_argument for bad dofs.
+Model lockJoints(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q,
+                 const std::vector<std::int32_t>& free_dofs);
+
+// --- Scenarios of Section V and beyond ------------------------------------------------------
+
+/// A throw: from a named start configuration, the driven joints get the joint velocity of least
+/// kinetic energy that moves the contact point of (thrown, target) on `thrown` towards `target`
+/// along e (21) at speed v, scaled to `energy`: with S selecting the driven joints and
+/// A = S (S^T M S)^-1 S^T, q_dot = v A J^T / (J A J^T) and E = 1/2 v^2 / (J A J^T).
+struct ThrowSpec {
+  std::string start_configuration = "arms_in_front";  ///< SRDF group_state (Fig. 7 left)
+  std::vector<std::string> free_joints;   ///< empty: left_arm_joint1..7
+  /// Joints that get the initial velocity (the user throws the forearm; the wrist starts at
+  /// rest and follows); empty: left_arm_joint1..4. Must be free joints.
+  std::vector<std::string> driven_joints;
+  std::string thrown_volume = "left_hand";
+  std::string target_volume = "right_hand";
+  double energy = 0.0;                    ///< initial kinetic energy [J]; <= 0: kThrowEnergy
+  double zeta = 0.7;
+  double duration = 0.6;                  ///< [s]
+};
+
+/// Default throw energy [J]: the undamped throw of models/justin then uses about a quarter of
+/// the most crucial pair's field energy, as the paper's 25.2 % (results/simulation/README.md).
+inline constexpr double kThrowEnergy = 0.65;
+/// Default energy of the emergency throw [J], 9.6 E_rep(0) of models/justin: the field alone
+/// does not stop it (contact without (37)); (37) switches to F_max and then brakes at d_os
+/// (results/simulation/README.md).
+inline constexpr double kEmergencyEnergy = 12.0;
+
+/// @throws std::invalid_argument naming the unknown configuration, joint or volume.
+Scenario makeThrowScenario(const Model& model, const ThrowSpec& spec);
+
+/// A throw in a random direction of the driven joints' velocity space (seeded), flipped if
+/// needed so that the thrown/target pair approaches, scaled to `spec.energy`.
+Scenario makeRandomThrowScenario(const Model& model, const ThrowSpec& spec, std::uint64_t seed);
+
+struct CampaignOptions {
+  std::size_t count = 100;         ///< random throws (each run with and without (37), per core)
+  std::uint64_t seed = 1;
+  double energy_min_factor = 0.1;  ///< energies log-uniform in [min, max] * E_rep(0)
+  double energy_max_factor = 10.0;
+  std::vector<std::string> implementations{"reference", "optimized"};
+  ThrowSpec base;                  ///< start, joints, volumes, zeta, duration of every throw
+};
+
+/// The outcome of one campaign run (no traces).
+struct CampaignRun {
+  std::size_t throw_index = 0;
+  std::string implementation;
+  bool emergency_logic = true;
+  double energy = 0.0;   ///< [J]
+  double min_distance = 0.0;
+  VolumeIndex min_distance_a = kNoIndex, min_distance_b = kNoIndex;
+  std::size_t collisions = 0;
+  bool brakes_engaged = false;
+  bool max_force_applied = false;
+  double brake_margin = 0.0;
+  double real_time_factor = 0.0;
+};
+
+/// Runs count throws x implementations x {with, without} emergency logic. progress(done, total)
+/// is called after each run (may be empty).
+std::vector<CampaignRun> runCampaign(const Model& model, const CampaignOptions& campaign,
+                                     const SimulationOptions& options,
+                                     const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+}  // namespace sca

@@ -1,0 +1,198 @@
+// The controller in closed loop on the Simbody robot (include/sca/simulation.hpp): the paper's
+// throw (Section V), energy, the emergency logic, a small campaign and a sensor fault. Short runs
+// (0.3 - 0.6 s simulated) of the Justin-like model; the recorded experiment is
+// results/simulation/ (sca simulate).
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "sca/kinematics.hpp"
+#include "sca/model_io.hpp"
+#include "sca/simulation.hpp"
+#include "support/test_support.hpp"
+
+namespace sca {
+namespace {
+
+const Model& justin() {
+  static const Model model = loadModel(test::modelsDir() / "justin");
+  return model;
+}
+
+std::string pairName(const Model& m, VolumeIndex a, VolumeIndex b) {
+  return a < 0 ? std::string("-") : m.volumes[a].name + "|" + m.volumes[b].name;
+}
+
+RunResult throwRun(double zeta, double energy = kThrowEnergy, const SimulationOptions& options = {}) {
+  ThrowSpec spec;
+  spec.zeta = zeta;
+  spec.energy = energy;
+  spec.duration = 0.5;
+  return simulate(justin(), makeThrowScenario(justin(), spec), options);
+}
+
+bool allFinite(const RunResult& r) {
+  for (const CycleRecord& c : r.cycle_records)
+    if (!std::isfinite(c.kinetic_energy) || !std::isfinite(c.field_energy)) return false;
+  for (const auto& q : r.q)
+    if (!q.allFinite()) return false;
+  for (const PairTrace& p : r.pairs)
+    for (std::size_t k = 0; k < p.d.size(); ++k)
+      if (!std::isfinite(p.d[k]) || !std::isfinite(p.F_rep[k]) || !std::isfinite(p.F_damp[k])) return false;
+  return true;
+}
+
+// The locked model is the full one with fixed joints: same link poses at the same q.
+TEST(Simulation, LockedModelHasTheSamePoses) {
+  const Model& m = justin();
+  const Eigen::VectorXd q = m.findConfiguration("arms_in_front")->q;
+  const std::vector<std::int32_t> free{m.kinematics.joints[*m.findJoint("left_arm_joint1")].q_index};
+  const Model locked = lockJoints(m, q, free);
+  ASSERT_EQ(locked.dof(), 1);
+  std::vector<Eigen::Isometry3d> X_full(m.kinematics.links.size()), X_locked(locked.kinematics.links.size());
+  computeLinkPoses(m, q, X_full);
+  computeLinkPoses(locked, q.segment(free[0], 1), X_locked);
+  for (std::size_t l = 0; l < X_full.size(); ++l)
+    EXPECT_LT((X_full[l].matrix() - X_locked[l].matrix()).cwiseAbs().maxCoeff(), 1e-12) << m.kinematics.links[l].name;
+  // Pairs between two links that no longer move relative to each other are excluded, no others.
+  EXPECT_LT(locked.checked_pairs.size(), m.checked_pairs.size());
+  for (const ExcludedPair& e : locked.excluded_pairs) EXPECT_TRUE(e.reason == "rigid" || e.reason != "") << e.reason;
+  EXPECT_THROW(lockJoints(m, q, {}), std::invalid_argument);
+  EXPECT_THROW(lockJoints(m, q, {m.dof()}), std::invalid_argument);
+  EXPECT_THROW(lockJoints(m, q.head(3), free), std::invalid_argument);
+}
+
+// The throw starts with exactly the requested kinetic energy, all of it in the pair's approach.
+TEST(Simulation, ThrowHasTheRequestedEnergy) {
+  ThrowSpec spec;
+  spec.energy = 0.8;
+  spec.duration = 0.002;
+  const RunResult r = simulate(justin(), makeThrowScenario(justin(), spec));
+  EXPECT_NEAR(r.initial_kinetic_energy, 0.8, 1e-9);
+  ThrowSpec bad = spec;
+  bad.start_configuration = "no_such_configuration";
+  EXPECT_THROW(makeThrowScenario(justin(), bad), std::invalid_argument);
+  bad = spec;
+  bad.target_volume = "no_such_volume";
+  EXPECT_THROW(makeThrowScenario(justin(), bad), std::invalid_argument);
+}
+
+// Paper Sec. V: with damping the throw is caught without collision and without the brakes, and
+// E_kin + E_field never grows. Tolerance: the zero-order hold of tau_cmd over 1 ms (gravity
+// compensation and fields sampled once per cycle) moves energy by O(dt) per cycle; measured
+// rise 1e-5 J here (see results/simulation/README.md), bound 1e-3 J = 0.3 % of E_kin(0).
+TEST(Simulation, DampedThrowDoesNotCollideAndItsEnergyDoesNotGrow) {
+  for (const double zeta : {0.7, 1.0}) {
+    const RunResult r = throwRun(zeta);
+    EXPECT_TRUE(r.collisions.empty()) << "zeta " << zeta;
+    EXPECT_FALSE(r.brakes_engaged) << "zeta " << zeta << " " << toString(r.brake_reason);
+    EXPECT_GT(r.min_distance, 0.0);
+    EXPECT_GT(r.relevant_pairs, 0u);
+    EXPECT_LT(r.total_energy_max_rise, 1e-3) << "zeta " << zeta;
+    // Damping took energy out: at the end less than at the start (the start has field energy
+    // too: pairs of the arm itself inside d_start).
+    const CycleRecord& first = r.cycle_records.front();
+    const CycleRecord& last = r.cycle_records.back();
+    EXPECT_LT(last.kinetic_energy + last.field_energy, first.kinetic_energy + first.field_energy - 0.1);
+    EXPECT_TRUE(allFinite(r));
+  }
+}
+
+// Undamped, E_kin + E_field is conserved up to the zero-order hold, and Simbody's integrator
+// conserves mechanical energy to its tolerance: sum of dE_mech - tau_held . dq over all cycles
+// (exact for held torques) stays below 1e-6 J at accuracy 1e-9.
+// E_kin + E_field itself moves by the zero-order hold only: 0.0086 J of 1.65 J measured at 1 ms,
+// about half of it at 0.5 ms (first order in the cycle period).
+TEST(Simulation, UndampedThrowConservesEnergy) {
+  const RunResult r = throwRun(0.0);
+  EXPECT_TRUE(r.collisions.empty());
+  EXPECT_FALSE(r.brakes_engaged);
+  EXPECT_LT(r.energy_balance_error, 1e-6);
+  const double total0 = r.cycle_records.front().kinetic_energy + r.cycle_records.front().field_energy;
+  EXPECT_LT(r.total_energy_max_deviation, 0.01 * total0);
+  Model fast = justin();
+  fast.params.cycle_period = 0.5e-3;
+  ThrowSpec spec;
+  spec.zeta = 0.0;
+  spec.duration = 0.5;
+  const RunResult r_fast = simulate(fast, makeThrowScenario(fast, spec));
+  EXPECT_LT(r_fast.total_energy_max_deviation, 0.65 * r.total_energy_max_deviation);
+  EXPECT_LT(r_fast.energy_balance_error, 1e-6);
+  // With the field doing all the work, a share of E_rep(0) is used: the paper's 25.2 %.
+  EXPECT_GT(r.crucial_pair_energy_share, 0.1);
+  EXPECT_LT(r.crucial_pair_energy_share, 0.5);
+}
+
+// More kinetic energy than the field holds (12 J = 9.6 E_rep(0)): the reconstructed (37)
+// switches the pair to F_max, then brakes at d_os, and the volumes do not touch.
+TEST(Simulation, EmergencyBrakesBeforeContact) {
+  const RunResult r = throwRun(0.7, kEmergencyEnergy);
+  EXPECT_TRUE(r.max_force_applied);
+  ASSERT_TRUE(r.brakes_engaged);
+  EXPECT_EQ(r.brake_reason, StopReason::kOvershootDistance);
+  EXPECT_TRUE(r.collisions.empty()) << pairName(justin(), r.min_distance_a, r.min_distance_b) << " " << r.min_distance;
+  EXPECT_GT(r.min_distance, 0.0);
+  EXPECT_GE(r.brake_margin, 0.0) << "overshoot " << r.brake_overshoot << " d_os " << r.brake_d_os;
+  EXPECT_GT(r.stop_time, r.brake_time);
+  EXPECT_TRUE(allFinite(r));
+  // Without (37) the same throw collides: the logic is what prevents it.
+  SimulationOptions off;
+  off.emergency_logic = false;
+  const RunResult r_off = throwRun(0.7, kEmergencyEnergy, off);
+  EXPECT_FALSE(r_off.collisions.empty());
+}
+
+// A few random throws on both cores: with the emergency logic, no collision.
+TEST(Simulation, CampaignWithEmergencyLogicHasNoCollision) {
+  CampaignOptions c;
+  c.count = 3;
+  c.seed = 7;
+  c.base.duration = 0.4;
+  std::size_t progress_calls = 0;
+  const std::vector<CampaignRun> runs =
+      runCampaign(justin(), c, {}, [&](std::size_t done, std::size_t total) {
+        ++progress_calls;
+        EXPECT_LE(done, total);
+      });
+  ASSERT_EQ(runs.size(), 3u * 2u * 2u);
+  EXPECT_EQ(progress_calls, runs.size());
+  for (const CampaignRun& r : runs) {
+    if (!r.emergency_logic) continue;
+    EXPECT_EQ(r.collisions, 0u) << r.implementation << " throw " << r.throw_index << " E " << r.energy << " min d "
+                                << r.min_distance << " " << pairName(justin(), r.min_distance_a, r.min_distance_b);
+    EXPECT_GT(r.min_distance, 0.0);
+  }
+}
+
+// A NaN in the measured state during a run: the controller brakes (kNonFiniteInput), the robot
+// stops under the brakes, nothing non-finite anywhere.
+TEST(Simulation, NanInTheStateBrakesCleanly) {
+  SimulationOptions o;
+  o.inject_nan_at = 0.05;
+  const RunResult r = throwRun(0.7, kThrowEnergy, o);
+  ASSERT_TRUE(r.brakes_engaged);
+  EXPECT_EQ(r.brake_reason, StopReason::kNonFiniteInput);
+  EXPECT_NEAR(r.brake_time, 0.05, 1.5e-3);
+  EXPECT_FALSE(r.integrator_failed);
+  EXPECT_GT(r.stop_time, r.brake_time);
+  EXPECT_LT(r.stop_time, r.brake_time + 0.3);
+  EXPECT_TRUE(r.collisions.empty());
+  EXPECT_TRUE(allFinite(r));
+  EXPECT_LT(r.cycle_records.back().kinetic_energy, 1e-9);  // every joint locked
+}
+
+TEST(Simulation, RejectsBadScenarios) {
+  Scenario s = makeThrowScenario(justin(), {});
+  Scenario bad = s;
+  bad.q0.resize(3);
+  EXPECT_THROW(simulate(justin(), bad), std::invalid_argument);
+  bad = s;
+  bad.duration = -1.0;
+  EXPECT_THROW(simulate(justin(), bad), std::invalid_argument);
+  SimulationOptions o;
+  o.implementation = "no_such_core";
+  EXPECT_THROW(simulate(justin(), s, o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace sca
