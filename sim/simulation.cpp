@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -110,7 +111,8 @@ RunResult simulate(const Model& model, const Scenario& scenario, const Simulatio
 
   auto pipeline = makePipeline(reduced, {options.implementation, "", ""});
   CycleOutput out = pipeline->makeOutput();
-  simtk::Simulator sim(simtk::bodySpecs(reduced), params.gravity_W, n, options.integrator_accuracy);
+  simtk::Simulator sim(simtk::mergeFixedBodies(simtk::bodySpecs(reduced)), params.gravity_W, n,
+                       options.integrator_accuracy);
   Eigen::VectorXd q(n), qd(n);
   for (int i = 0; i < n; ++i) {
     q[i] = scenario.q0[free[i]];
@@ -176,6 +178,7 @@ RunResult simulate(const Model& model, const Scenario& scenario, const Simulatio
   std::int32_t brake_pair = kNoIndex;
   double brake_pair_min = kInf, e_mech_prev = 0.0, balance = 0.0, total0 = 0.0, total_min = kInf;
   const auto wall_start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
 
   for (std::size_t k = 0; k <= n_cycles; ++k) {
     const double t = static_cast<double>(k) * dt;
@@ -305,6 +308,8 @@ RunResult simulate(const Model& model, const Scenario& scenario, const Simulatio
   }
   r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   r.real_time_factor = r.wall_time > 0.0 ? r.duration / r.wall_time : 0.0;
+  r.cpu_time = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+  r.cpu_real_time_factor = r.cpu_time > 0.0 ? r.duration / r.cpu_time : 0.0;
   r.integrator_steps = sim.stepsTaken();
   if (r.brakes_engaged) {
     r.brake_overshoot = brake_pair != kNoIndex ? r.brake_distance - brake_pair_min : 0.0;

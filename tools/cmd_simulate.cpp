@@ -146,6 +146,7 @@ void runObject(JsonWriter& j, const Model& model, const RunResult& r, const std:
   j.field("max_F_rep_jump", r.max_F_rep_jump).field("max_F_damp_jump", r.max_F_damp_jump);
   j.field("max_F_rep_slope_jump", r.max_F_rep_slope_jump).field("max_F_damp_slope_jump", r.max_F_damp_slope_jump);
   j.field("real_time_factor", r.real_time_factor).field("wall_time", r.wall_time);
+  j.field("cpu_real_time_factor", r.cpu_real_time_factor).field("cpu_time", r.cpu_time);
   j.field("duration", r.duration).field("cycles", r.cycles).field("integrator_steps", static_cast<std::int64_t>(r.integrator_steps));
   j.field("integrator_accuracy", options.integrator_accuracy).field("integrator_failed", r.integrator_failed);
   if (r.integrator_failed) j.field("integrator_error", r.integrator_error);
@@ -190,7 +191,7 @@ void printRunLine(std::ostream& out, const Model& model, const RunResult& r) {
       << "  brakes=" << (r.brakes_engaged ? "yes" : "no") << "  crucial share=" << formatNumber(r.crucial_pair_energy_share)
       << " (" << volumeName(model, r.crucial_a) << "|" << volumeName(model, r.crucial_b) << " at "
       << formatNumber(r.crucial_pair_time) << " s)  relevant=" << r.relevant_pairs
-      << "  RTF=" << formatNumber(r.real_time_factor) << "\n";
+      << "  RTF=" << formatNumber(r.real_time_factor) << " (CPU " << formatNumber(r.cpu_real_time_factor) << ")\n";
 }
 
 void progressBar(std::size_t done, std::size_t total) {

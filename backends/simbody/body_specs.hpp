@@ -12,4 +12,11 @@ namespace sca::simtk {
 /// One BodySpec per link, in the model's depth-first link order.
 std::vector<BodySpec> bodySpecs(const Model& model);
 
+/// The same dynamics with fewer bodies, for simulation: every link hanging on its parent by a
+/// fixed joint is merged into that parent (mass, COM and inertia combined), so that only the
+/// root and links with a movable joint remain, and bodies welded to the root are dropped (they
+/// never move). Kinetic energy, M(q) and joint torques are unchanged; link indices are not
+/// (BodySpec::parent refers to the merged list), q indices are.
+std::vector<BodySpec> mergeFixedBodies(const std::vector<BodySpec>& bodies);
+
 }  // namespace sca::simtk

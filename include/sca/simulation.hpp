@@ -146,6 +146,8 @@ struct RunResult {
 
   double wall_time = 0.0;         ///< [s]
   double real_time_factor = 0.0;  ///< simulated time / wall time
+  double cpu_time = 0.0;          ///< process CPU time of the run [s] (std::clock)
+  double cpu_real_time_factor = 0.0;  ///< simulated time / CPU time (robust on a loaded machine)
   long integrator_steps = 0;
 
   // Traces (SimulationOptions::record).
