@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "backends/simbody/body_specs.hpp"
+#include "backends/simbody/simtk_simulator.hpp"
 #include "sca/kinematics.hpp"
 #include "sca/model_io.hpp"
 #include "sca/simulation.hpp"
@@ -60,6 +62,36 @@ TEST(Simulation, LockedModelHasTheSamePoses) {
   EXPECT_THROW(lockJoints(m, q, {}), std::invalid_argument);
   EXPECT_THROW(lockJoints(m, q, {m.dof()}), std::invalid_argument);
   EXPECT_THROW(lockJoints(m, q.head(3), free), std::invalid_argument);
+}
+
+// Merging welded bodies into their movable parent changes nothing in the dynamics: the same
+// free motion (gravity, no torques) of the locked left arm with 60 and with 8 Simbody bodies.
+TEST(Simulation, MergedBodiesMoveLikeTheFullTree) {
+  const Model& m = justin();
+  const Scenario s = makeThrowScenario(m, {});
+  const Model locked = lockJoints(m, s.q0, s.free_dofs);
+  const int n = locked.dof();
+  const std::vector<simtk::BodySpec> full = simtk::bodySpecs(locked);
+  const std::vector<simtk::BodySpec> merged = simtk::mergeFixedBodies(full);
+  EXPECT_EQ(merged.size(), static_cast<std::size_t>(n + 1));
+  simtk::Simulator a(full, locked.params.gravity_W, n, 1e-10), b(merged, locked.params.gravity_W, n, 1e-10);
+  Eigen::VectorXd q(n), qd(n);
+  for (int i = 0; i < n; ++i) {
+    q[i] = s.q0[s.free_dofs[i]];
+    qd[i] = s.qd0[s.free_dofs[i]];
+  }
+  a.initialize(q, qd);
+  b.initialize(q, qd);
+  EXPECT_NEAR(a.kineticEnergy(), b.kineticEnergy(), 1e-12);
+  for (int k = 1; k <= 100; ++k) {
+    ASSERT_TRUE(a.advanceTo(1e-3 * k));
+    ASSERT_TRUE(b.advanceTo(1e-3 * k));
+  }
+  Eigen::VectorXd qa(n), qb(n);
+  a.positions(qa);
+  b.positions(qb);
+  EXPECT_LT((qa - qb).cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_GT((qa - q).cwiseAbs().maxCoeff(), 1e-2);  // it did move
 }
 
 // The throw starts with exactly the requested kinetic energy, all of it in the pair's approach.
