@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Plots of `sca simulate` output (results/simulation/): Fig. 8 of the paper as reproduced,
 energy over time, the emergency run and the campaign's minimum-distance histogram.
 
@@ -48,7 +48,10 @@ def fig8(d, runs):
     if not throws:
         return
     undamped = min(throws, key=lambda r: r["zeta"])
-    pairs = ["|".join(p["pair"]) for p in undamped["pairs"][:2]]
+    # The two pairs the throw brings into the field closest (pairs inside d_start already at
+    # the start, e.g. forearm / hand of one arm, are loaded before the throw).
+    brought_in = [p for p in undamped["pairs"] if not p.get("inside_at_start")] or undamped["pairs"]
+    pairs = ["|".join(p["pair"]) for p in brought_in[:2]]
     fig, axes = plt.subplots(3, len(pairs), figsize=(6 * len(pairs), 8), sharex=True, squeeze=False)
     for run in throws:
         cols = read_csv(os.path.join(d, run["csv"]))
