@@ -140,8 +140,9 @@ def campaign(d, summary):
         xs = [e + width * g_index for e in edges[:-1]]
         ax.bar(xs, g["min_distance_histogram"], width=width, align="edge", label=label)
     ax.axvline(0.0, color="k", lw=0.8)
-    ax.set_xlabel("minimum distance over the run [m] (outer bins open)")
-    ax.set_ylabel("runs")
+    ax.set_xlabel("closest approach of the pairs the throw brings into the field [m] (outer bins open)")
+    ax.set_ylabel("runs (log)")
+    ax.set_yscale("log")
     ax.set_title(f"Campaign: {c['count']} random throws, energies {c['energy_min']:g}-{c['energy_max']:g} E_rep(0)")
     ax.legend(fontsize=8)
     ax.grid(True, alpha=0.3)

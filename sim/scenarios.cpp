@@ -155,6 +155,7 @@ std::vector<CampaignRun> runCampaign(const Model& model, const CampaignOptions& 
         c.min_distance = r.min_distance;
         c.min_distance_a = r.min_distance_a;
         c.min_distance_b = r.min_distance_b;
+        c.min_distance_brought_in = r.min_distance_brought_in;
         c.collisions = r.collisions.size();
         c.brakes_engaged = r.brakes_engaged;
         c.max_force_applied = r.max_force_applied;

@@ -317,7 +317,9 @@ RunResult simulate(const Model& model, const Scenario& scenario, const Simulatio
   }
 
   // Crucial pair and relevant pairs.
+  r.min_distance_brought_in = params.d_start;
   for (std::size_t p = 0; p < n_pairs; ++p) {
+    if (!inside_at_start[p]) r.min_distance_brought_in = std::min(r.min_distance_brought_in, pair_min[p]);
     if (had_field[p]) ++r.relevant_pairs;
     if (had_field[p] && inside_at_start[p]) ++r.pairs_in_field_at_start;
     const double share = fieldEnergyShare(pair_min[p], params.d_start);

@@ -3,6 +3,9 @@
 #include <array>
 #include <vector>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <sys/wait.h>
 
@@ -124,6 +127,42 @@ TEST(Cli, CycleOnArmsCrossedGivesFiniteTorquesWithActivePairs) {
   EXPECT_EQ(r.out.find("null"), std::string::npos) << "a non-finite number was printed";
   const CliRun bad = run("cycle " + model("justin") + " --qd 1,2");
   EXPECT_EQ(bad.status, 2) << bad.out;
+}
+
+}  // namespace
+
+namespace {
+
+// sca simulate: usage errors are one line with status 2; --out writes the run-output contract.
+TEST(Cli, SimulateUsageErrorsAndOutputFiles) {
+  for (const std::string& args : std::vector<std::string>{"simulate " + model("justin"),
+                                 "simulate " + model("justin") + " --scenario nosuch",
+                                 "simulate " + model("justin") + " --scenario throw --zeta 0,x",
+                                 "simulate " + model("justin") + " --scenario throw --energy -1",
+                                 "simulate " + model("justin") + " --scenario throw --start nosuchpose",
+                                 "simulate " + model("justin") + " --scenario campaign --count many"}) {
+    const CliRun r = run(args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << args << "\n" << r.out;
+  }
+  const std::filesystem::path dir = sca::test::scratchDir("cli_simulate");
+  const CliRun r = run("simulate " + model("justin") + " --scenario throw --zeta 0.7 --duration 0.05 --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (const char* f : {"summary.json", "throw_zeta0.7.csv", "throw_zeta0.7.traj.csv"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  std::ifstream summary(dir / "summary.json");
+  const std::string text((std::istreambuf_iterator<char>(summary)), std::istreambuf_iterator<char>());
+  for (const char* key : {"\"model\"", "\"model_path\"", "\"dof\"", "\"joints\"", "\"volumes\"", "\"runs\"", "\"scenario\"",
+                          "\"zeta\"", "\"csv\"", "\"trajectory\"", "\"initial_kinetic_energy\"", "\"min_distance\"",
+                          "\"min_distance_pair\"", "\"collisions\"", "\"brakes_engaged\"", "\"crucial_pair_energy_share\"",
+                          "\"relevant_pairs\"", "\"real_time_factor\""})
+    EXPECT_NE(text.find(key), std::string::npos) << key;
+  std::ifstream csv(dir / "throw_zeta0.7.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("time,kinetic_energy,field_energy,", 0), 0u) << header;
+  EXPECT_NE(header.find("left_upper_arm_a|left_elbow:d,"), std::string::npos) << header;
+  EXPECT_NE(header.find(":action"), std::string::npos);
 }
 
 }  // namespace

@@ -118,6 +118,7 @@ void runObject(JsonWriter& j, const Model& model, const RunResult& r, const std:
   j.key("min_distance_pair");
   pairArray(j, model, r.min_distance_a, r.min_distance_b);
   j.field("min_distance_time", r.min_distance_time);
+  j.field("min_distance_brought_in", r.min_distance_brought_in);
   j.field("collisions", r.collisions.size());
   j.key("collision_events").beginArray();
   for (const CollisionEvent& c : r.collisions) {
@@ -240,7 +241,9 @@ int runCampaignCommand(const ParsedArgs& args, std::ostream& out, const Model& m
     }
     if (r.max_force_applied) ++it->max_force;
     it->min_distance = std::min(it->min_distance, r.min_distance);
-    const double x = std::clamp((r.min_distance - lo) / bin, 0.0, static_cast<double>(n_bins - 1));
+    // Histogram of the closest approach of the pairs the throw brings in (the pairs already in
+    // the field at the start keep their constant distances in every run).
+    const double x = std::clamp((r.min_distance_brought_in - lo) / bin, 0.0, static_cast<double>(n_bins - 1));
     ++it->histogram[static_cast<std::size_t>(x)];
   }
 
@@ -287,6 +290,7 @@ int runCampaignCommand(const ParsedArgs& args, std::ostream& out, const Model& m
   j.field("count", c.count).field("seed", static_cast<std::int64_t>(c.seed));
   j.field("energy_min", c.energy_min_factor).field("energy_max", c.energy_max_factor).field("energy_unit", "E_rep(0)");
   j.field("duration", base.duration).field("zeta", base.zeta).field("csv", dir ? "campaign.csv" : "");
+  j.field("histogram_of", "min_distance_brought_in");
   j.key("histogram_bin_edges").beginArray();
   for (std::size_t b = 0; b <= n_bins; ++b) j.value(lo + bin * static_cast<double>(b));
   j.endArray();
@@ -305,13 +309,13 @@ int runCampaignCommand(const ParsedArgs& args, std::ostream& out, const Model& m
 
   if (dir) {
     std::ofstream f(*dir / "campaign.csv");
-    f << "throw,implementation,emergency_logic,energy,min_distance,min_distance_pair,collisions,brakes_engaged,"
+    f << "throw,implementation,emergency_logic,energy,min_distance,min_distance_pair,min_distance_brought_in,collisions,brakes_engaged,"
          "max_force_applied,brake_margin,real_time_factor\n";
     f.precision(10);
     for (const CampaignRun& r : runs)
       f << r.throw_index << ',' << r.implementation << ',' << (r.emergency_logic ? 1 : 0) << ',' << r.energy << ','
         << r.min_distance << ',' << volumeName(model, r.min_distance_a) << '|' << volumeName(model, r.min_distance_b) << ','
-        << r.collisions << ',' << (r.brakes_engaged ? 1 : 0) << ',' << (r.max_force_applied ? 1 : 0) << ','
+        << r.min_distance_brought_in << ',' << r.collisions << ',' << (r.brakes_engaged ? 1 : 0) << ',' << (r.max_force_applied ? 1 : 0) << ','
         << r.brake_margin << ',' << r.real_time_factor << '\n';
     std::ofstream(*dir / "summary.json") << summary.str() << "\n";
     for (const Group& g : groups)

@@ -102,6 +102,9 @@ struct RunResult {
   double min_distance = 0.0;  ///< over all checked pairs and all cycles [m]
   VolumeIndex min_distance_a = kNoIndex, min_distance_b = kNoIndex;
   double min_distance_time = 0.0;
+  /// Minimum over the pairs the motion brings into the field (d > d_start at t = 0) [m];
+  /// d_start when none enters.
+  double min_distance_brought_in = 0.0;
   std::vector<CollisionEvent> collisions;  ///< one per pair and entry into d < 0
 
   /// Most crucial pair among the pairs the motion brings into the field (d > d_start at the
@@ -219,6 +222,7 @@ struct CampaignRun {
   double energy = 0.0;   ///< [J]
   double min_distance = 0.0;
   VolumeIndex min_distance_a = kNoIndex, min_distance_b = kNoIndex;
+  double min_distance_brought_in = 0.0;  ///< see RunResult
   std::size_t collisions = 0;
   bool brakes_engaged = false;
   bool max_force_applied = false;
