@@ -141,7 +141,8 @@ std::vector<CampaignRun> runCampaign(const Model& model, const CampaignOptions& 
   for (std::size_t i = 0; i < campaign.count; ++i) {
     ThrowSpec spec = campaign.base;
     spec.energy = E_rep0 * std::exp(uniform(rng));
-    const Scenario scenario = makeRandomThrowScenario(model, spec, rng());
+    const std::uint64_t scenario_seed = rng();
+    const Scenario scenario = makeRandomThrowScenario(model, spec, scenario_seed);
     for (const std::string& implementation : campaign.implementations) {
       for (const bool emergency : {true, false}) {
         run_options.implementation = implementation;
@@ -152,6 +153,7 @@ std::vector<CampaignRun> runCampaign(const Model& model, const CampaignOptions& 
         c.implementation = implementation;
         c.emergency_logic = emergency;
         c.energy = spec.energy;
+        c.scenario_seed = scenario_seed;
         c.min_distance = r.min_distance;
         c.min_distance_a = r.min_distance_a;
         c.min_distance_b = r.min_distance_b;

@@ -10,7 +10,6 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
-#include <random>
 #include <sstream>
 
 #include "sca/model_io.hpp"
@@ -254,19 +253,9 @@ int runCampaignCommand(const ParsedArgs& args, std::ostream& out, const Model& m
     const auto worst = std::min_element(runs.begin(), runs.end(), [](const CampaignRun& a, const CampaignRun& b) {
       return (a.emergency_logic ? 1e300 : a.min_distance) < (b.emergency_logic ? 1e300 : b.min_distance);
     });
-    // Regenerate the same throw: the campaign draws (energy, seed) in sequence.
-    std::mt19937_64 rng(c.seed);
-    const double E_rep0 = model.params.d_start *
-                          std::min(model.volumes[*model.findVolume(base.thrown_volume)].F_max,
-                                   model.volumes[*model.findVolume(base.target_volume)].F_max) / 3.0;
-    std::uniform_real_distribution<double> uniform(std::log(c.energy_min_factor), std::log(c.energy_max_factor));
-    Scenario scenario;
-    for (std::size_t i = 0; i <= worst->throw_index; ++i) {
-      ThrowSpec spec = base;
-      spec.energy = E_rep0 * std::exp(uniform(rng));
-      const std::uint64_t seed = rng();
-      if (i == worst->throw_index) scenario = makeRandomThrowScenario(model, spec, seed);
-    }
+    ThrowSpec spec = base;
+    spec.energy = worst->energy;
+    Scenario scenario = makeRandomThrowScenario(model, spec, worst->scenario_seed);
     for (const bool emergency : {true, false}) {
       SimulationOptions o = options;
       o.implementation = worst->implementation;

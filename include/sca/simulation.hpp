@@ -220,6 +220,7 @@ struct CampaignRun {
   std::string implementation;
   bool emergency_logic = true;
   double energy = 0.0;   ///< [J]
+  std::uint64_t scenario_seed = 0;  ///< makeRandomThrowScenario(model, base with energy, seed) repeats it
   double min_distance = 0.0;
   VolumeIndex min_distance_a = kNoIndex, min_distance_b = kNoIndex;
   double min_distance_brought_in = 0.0;  ///< see RunResult
