@@ -8,10 +8,10 @@
 
 #include <Eigen/Cholesky>
 
-#include "reference/controller/avoidance.hpp"
 #include "sca/distance.hpp"
 #include "sca/dynamics.hpp"
 #include "sca/kinematics.hpp"
+#include "sca/pipeline.hpp"
 #include "sca/simulation.hpp"
 
 namespace sca {
@@ -70,7 +70,7 @@ ThrowGeometry throwGeometry(const Model& model, const ThrowSpec& spec) {
   const LinkIndex link = locked.volumes[*thrown].link;
 
   auto dyn = makeDynamicsBackend("reference", locked);
-  dyn->setConfiguration(q);
+  dyn->setConfiguration(q, X_WL);
   g.M.resize(n, n);
   dyn->massMatrix(g.M);
   Eigen::Matrix3Xd J_x(3, n);
@@ -130,8 +130,7 @@ std::vector<CampaignRun> runCampaign(const Model& model, const CampaignOptions& 
     throw std::invalid_argument("campaign: need 0 < energy_min_factor <= energy_max_factor");
   const auto thrown = model.findVolume(campaign.base.thrown_volume), target = model.findVolume(campaign.base.target_volume);
   if (!thrown || !target) throw std::invalid_argument("campaign: unknown thrown or target volume");
-  const double E_rep0 = reference::repulsivePotential(  // (14) at d = 0
-      0.0, {model.params.d_start, std::min(model.volumes[*thrown].F_max, model.volumes[*target].F_max)});
+  const double E_rep0 = pairFieldEnergy(model, *thrown, *target, 0.0);  // (14) at d = 0
   std::mt19937_64 rng(campaign.seed);
   std::uniform_real_distribution<double> uniform(std::log(campaign.energy_min_factor), std::log(campaign.energy_max_factor));
   std::vector<CampaignRun> runs;

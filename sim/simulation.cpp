@@ -14,11 +14,11 @@
 
 #include "backends/simbody/body_specs.hpp"
 #include "backends/simbody/simtk_simulator.hpp"
-#include "reference/controller/avoidance.hpp"
 #include "sca/distance.hpp"
 #include "sca/dynamics.hpp"
 #include "sca/kinematics.hpp"
 #include "sca/model_io.hpp"
+#include "sca/pipeline.hpp"
 
 namespace sca {
 namespace {
@@ -35,16 +35,9 @@ void checkFreeDofs(const Model& model, const std::vector<std::int32_t>& free_dof
   if (free_dofs.empty()) throw std::invalid_argument("simulation: no free joint");
 }
 
-/// Field shape (14) of a pair: d_start and the smaller of the two volumes' F_max.
-reference::FieldParameters pairField(const Model& model, VolumeIndex a, VolumeIndex b) {
-  return {model.params.d_start, std::min(model.volumes[a].F_max, model.volumes[b].F_max)};
-}
-
-/// Share of a pair's field energy E_rep(0) used at distance d: E_rep(d)/E_rep(0) (14).
-double fieldEnergyShare(double d, double d_start) {
-  if (d >= d_start) return 0.0;
-  const double x = (d_start - d) / d_start;
-  return d >= 0.0 ? x * x * x : 1.0 - 3.0 * d / d_start;  // linear extension below 0 (avoidance.hpp)
+/// Share of the pair's field energy E_rep(0) used at distance d: E_rep(d)/E_rep(0) (14).
+double fieldEnergyShare(const Model& model, VolumeIndex a, VolumeIndex b, double d) {
+  return pairFieldEnergy(model, a, b, d) / pairFieldEnergy(model, a, b, 0.0);
 }
 
 std::int32_t findPair(const Model& model, VolumeIndex a, VolumeIndex b) {
@@ -125,7 +118,9 @@ RunResult simulate(const Model& model, const Scenario& scenario, const Simulatio
   {
     auto dyn = makeDynamicsBackend("reference", reduced);
     Eigen::MatrixXd M(n, n);
-    dyn->setConfiguration(q);
+    std::vector<Eigen::Isometry3d> X_WL0(reduced.kinematics.links.size());
+    computeLinkPoses(reduced, q, X_WL0);
+    dyn->setConfiguration(q, X_WL0);
     dyn->massMatrix(M);
     joint_inertia = M.diagonal();
   }
@@ -167,7 +162,8 @@ RunResult simulate(const Model& model, const Scenario& scenario, const Simulatio
 
   const double dt = params.cycle_period;
   const auto n_cycles = static_cast<std::size_t>(std::ceil(scenario.duration / dt - 1e-9));
-  CycleInput in{Eigen::VectorXd(n), Eigen::VectorXd(n), Eigen::VectorXd()};
+  Eigen::VectorXd q_measured(n), qd_measured(n);  // what the controller reads (q may carry a fault)
+  const CycleInput in{q_measured, qd_measured};    // views of the two
   Eigen::VectorXd tau_held = Eigen::VectorXd::Zero(n), q_prev(n), q_full = scenario.q0;
   std::vector<bool> in_collision(n_pairs, false), inside_start(n_pairs, false), had_field(n_pairs, false),
       inside_at_start(n_pairs, false);
@@ -182,11 +178,11 @@ RunResult simulate(const Model& model, const Scenario& scenario, const Simulatio
 
   for (std::size_t k = 0; k <= n_cycles; ++k) {
     const double t = static_cast<double>(k) * dt;
-    sim.positions(in.q);
-    sim.velocities(in.qd);
-    q = in.q;
+    sim.positions(q_measured);
+    sim.velocities(qd_measured);
+    q = q_measured;
     if (nan_pending && t >= options.inject_nan_at - 1e-12) {
-      in.q[0] = std::numeric_limits<double>::quiet_NaN();  // a sensor fault, controller side only
+      q_measured[0] = std::numeric_limits<double>::quiet_NaN();  // a sensor fault, controller side only
       nan_pending = false;
     }
     pipeline->step(in, out);
@@ -226,7 +222,7 @@ RunResult simulate(const Model& model, const Scenario& scenario, const Simulatio
       if (pr.action == PairAction::kOutside) continue;
       had_field[out.contacts[i].pair] = true;
       if (pr.action == PairAction::kMaxForce) r.max_force_applied = true;
-      rec.field_energy += reference::repulsivePotential(pr.distance, pairField(reduced, pr.volume_a, pr.volume_b));  // (14)
+      rec.field_energy += pairFieldEnergy(reduced, pr.volume_a, pr.volume_b, pr.distance);  // (14)
     }
     const double total = rec.kinetic_energy + rec.field_energy;
     if (k == 0) {
@@ -284,7 +280,7 @@ RunResult simulate(const Model& model, const Scenario& scenario, const Simulatio
     if (braking) {
       bool all_locked = true;
       for (int i = 0; i < n; ++i) {
-        if (!sim.locked(i) && std::abs(in.qd[i]) < options.brake_speed_band) sim.lock(i);
+        if (!sim.locked(i) && std::abs(qd_measured[i]) < options.brake_speed_band) sim.lock(i);
         all_locked = all_locked && sim.locked(i);
       }
       if (all_locked && r.stop_time < 0.0) r.stop_time = t;
@@ -322,14 +318,14 @@ RunResult simulate(const Model& model, const Scenario& scenario, const Simulatio
     if (!inside_at_start[p]) r.min_distance_brought_in = std::min(r.min_distance_brought_in, pair_min[p]);
     if (had_field[p]) ++r.relevant_pairs;
     if (had_field[p] && inside_at_start[p]) ++r.pairs_in_field_at_start;
-    const double share = fieldEnergyShare(pair_min[p], params.d_start);
+    const double share = fieldEnergyShare(reduced, reduced.checked_pairs[p].a, reduced.checked_pairs[p].b, pair_min[p]);
     r.max_energy_share_any_pair = std::max(r.max_energy_share_any_pair, share);
     if (!inside_at_start[p] && share > r.crucial_pair_energy_share) {
       r.crucial_pair_energy_share = share;
       r.crucial_a = reduced.checked_pairs[p].a;
       r.crucial_b = reduced.checked_pairs[p].b;
       r.crucial_pair_time = pair_min_time[p];
-      r.E_rep0 = reference::repulsivePotential(0.0, pairField(reduced, r.crucial_a, r.crucial_b));
+      r.E_rep0 = pairFieldEnergy(reduced, r.crucial_a, r.crucial_b, 0.0);
     }
   }
 

@@ -1,5 +1,6 @@
-// Property tests of the reference GJK + EPA on random swept-sphere volumes (1-8 generating
-// points, with repeated, collinear and coplanar point sets): (3)-(5) relations, optimality
+// Property tests of the reference GJK with the core's penetration stage and sub-algorithm
+// (core/epa, core/simplex) on random swept-sphere volumes (1-8 generating points, with repeated,
+// collinear and coplanar point sets): (3)-(5) relations, optimality
 // conditions of the witness points, mirror and translation invariance, the EPA depth as the
 // least separating translation, and the sub-algorithm on degenerate simplices.
 #include <cmath>
@@ -9,7 +10,6 @@
 
 #include <gtest/gtest.h>
 
-#include "reference/distance/epa.hpp"
 #include "reference/distance/gjk.hpp"
 #include "support/distance_check.hpp"
 
@@ -63,7 +63,7 @@ double maxDot(const std::vector<Vector3d>& p, const Vector3d& d) {
 
 TEST(GjkProperties, RadiiSubtractedAfterCoreQueryAndWitnessesOptimal) {
   std::mt19937 rng(21);
-  reference::EpaWorkspace ws;
+  core::EpaWorkspace ws;
   int separated = 0, penetrating = 0;
   for (int i = 0; i < 20000; ++i) {
     const Case c = randomCase(rng, i);
@@ -110,12 +110,12 @@ TEST(GjkProperties, RadiiSubtractedAfterCoreQueryAndWitnessesOptimal) {
 }
 
 TEST(GjkProperties, SubAlgorithmHandlesDegenerateSimplices) {
-  using reference::Simplex;
+  using core::Simplex;
   auto nearest = [](std::initializer_list<Vector3d> w) {
     Simplex s;
     int k = 0;
     for (const auto& p : w) s.push(p, k, k), ++k;
-    return reference::reduceToNearest(s);
+    return core::reduceToNearest(s);
   };
   // Repeated point, collinear triangle, coplanar tetrahedron: the answer of the non-degenerate hull.
   EXPECT_LT((nearest({Vector3d(1, 1, 0), Vector3d(1, 1, 0)}) - Vector3d(1, 1, 0)).norm(), 1e-15);
@@ -127,7 +127,7 @@ TEST(GjkProperties, SubAlgorithmHandlesDegenerateSimplices) {
 }
 
 TEST(GjkProperties, IdenticalAndNestedHulls) {
-  reference::EpaWorkspace ws;
+  core::EpaWorkspace ws;
   const std::vector<Vector3d> tet = {Vector3d(0, 0, 0), Vector3d(1, 0, 0), Vector3d(0, 1, 0), Vector3d(0, 0, 1)};
   // Identical cores: depth = the tetrahedron's least width (height onto the slanted face, 1/sqrt(3)).
   const PairDistance same = reference::ssvDistance(tet, 0.1, tet, 0.1, ws);

@@ -1,12 +1,26 @@
 #include "support/test_support.hpp"
 
+
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <new>
 
+#include "sca/kinematics.hpp"
 #include "sca/model_io.hpp"
 
 namespace sca::test {
+
+std::vector<std::string> bundledModels() {
+  std::ifstream in(modelsDir() / "models.txt");
+  std::vector<std::string> names;
+  for (std::string line; std::getline(in, line);) {
+    line = line.substr(0, line.find('#'));
+    const auto first = line.find_first_not_of(" \t\r"), last = line.find_last_not_of(" \t\r");
+    if (first != std::string::npos) names.push_back(line.substr(first, last - first + 1));
+  }
+  return names;
+}
 
 std::filesystem::path scratchDir(const std::string& name) {
   const auto dir = std::filesystem::path(SCA_BINARY_DIR) / "test_scratch" / name;
@@ -110,6 +124,12 @@ Eigen::VectorXd randomConfiguration(const Model& model, std::mt19937& rng) {
 
 namespace {
 thread_local std::int64_t g_allocations = 0;
+}
+
+void setConfiguration(DynamicsBackend& backend, const Model& model, const Eigen::VectorXd& q) {
+  std::vector<Eigen::Isometry3d> X_WL(model.kinematics.links.size());
+  computeLinkPoses(model, q, X_WL);
+  backend.setConfiguration(q, X_WL);
 }
 
 AllocationCounter::AllocationCounter() : start_(g_allocations) {}

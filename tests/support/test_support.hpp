@@ -5,16 +5,21 @@
 #include <filesystem>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "sca/dynamics.hpp"
 #include "sca/model.hpp"
+#include "sca/pipeline.hpp"
 
 namespace sca::test {
 
 /// The repository's models/ directory.
 inline std::filesystem::path modelsDir() { return std::filesystem::path(SCA_SOURCE_DIR) / "models"; }
+/// The bundled robot models listed in models/models.txt, in file order (directory names).
+std::vector<std::string> bundledModels();
 /// A scratch directory for one test (created, emptied).
 std::filesystem::path scratchDir(const std::string& name);
 
@@ -46,6 +51,17 @@ Inertia randomInertia(std::mt19937& rng);
 /// Uniform configuration within the joint limits (limits clamped to [-pi, pi] / [-1, 1] m when
 /// unlimited).
 Eigen::VectorXd randomConfiguration(const Model& model, std::mt19937& rng);
+
+/// backend.setConfiguration(q, X_WL) with X_WL = computeLinkPoses(model, q): forward kinematics
+/// once, as a cycle runs it (allocates the poses; not for allocation tests).
+void setConfiguration(DynamicsBackend& backend, const Model& model, const Eigen::VectorXd& q);
+
+/// The vectors a test owns for one cycle; converts to the views sca::CycleInput takes (the
+/// CycleState must outlive the step() it is passed to).
+struct CycleState {
+  Eigen::VectorXd q, qd, q_r;
+  operator CycleInput() const { return {q, qd, q_r}; }
+};
 
 /// Counts operator new calls on this thread while alive (global replacement in the test binary).
 class AllocationCounter {
