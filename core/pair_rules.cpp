@@ -27,7 +27,11 @@ double evaluatePair(const AvoidanceParameters& p, const FieldParameters& field, 
   r.e_pair = pairKineticEnergy(d_dot_a, d_dot_b, inv_m_a, inv_m_b);
   r.d_ke = kineticEnergyDistance(r.e_pair, field);
   r.d_os = overshootDistance(d_dot_a, d_dot_b, p.d_os);
-  r.action = emergencyAction(d, isApproaching(d_dot_a, d_dot_b), r.d_ke, r.d_os, p.d_geom, p.d_start);
+  // p.emergency_logic = false (sca simulate's with/without comparison only): the fields (15)
+  // alone, every pair (37.4); only bad input engages the brakes then.
+  r.action = p.emergency_logic
+                 ? emergencyAction(d, isApproaching(d_dot_a, d_dot_b), r.d_ke, r.d_os, p.d_geom, p.d_start)
+                 : (d > p.d_start ? PairAction::kOutside : PairAction::kField);
 
   // (15) or F_max (37.3); damping (28) with the local stiffness (27), also in the F_max case.
   r.force = r.action == PairAction::kMaxForce ? field.F_max : repulsiveForce(d, field);
@@ -36,3 +40,11 @@ double evaluatePair(const AvoidanceParameters& p, const FieldParameters& field, 
 }
 
 }  // namespace sca::core
+
+namespace sca {
+
+double pairFieldEnergy(const Model& model, VolumeIndex a, VolumeIndex b, double d) {
+  return core::repulsivePotential(d, core::pairField(model, a, b));  // (14)
+}
+
+}  // namespace sca

@@ -56,6 +56,7 @@ sca_layout_forbidden(layout_core_cannot_include_reference sca_core core_includes
 sca_layout_forbidden(layout_core_cannot_include_optimized sca_core core_includes_optimized.cpp
                      optimized/distance/ssv_query.hpp)
 sca_layout_forbidden(layout_tools_cannot_include_core sca_cli tools_includes_core.cpp core/cycle_frame.hpp)
+sca_layout_forbidden(layout_sim_cannot_include_core sca_sim sim_includes_core.cpp core/formulas.hpp)
 
 # The optimized part links no reference object code: no symbol its objects need is defined by
 # the reference part's objects (and likewise the other way round).

@@ -138,6 +138,34 @@ TEST(PairRules, PairFieldTakesTheWeakerVolumesMaximumForce) {
   const FieldParameters f = pairField(model, 0, 1);
   EXPECT_EQ(f.d_start, 0.2);
   EXPECT_EQ(f.F_max, 12.0);
+  // The public E_rep(d) (14) of the pair: F_max/(3 d_start^2) (d_start - d)^3 with that field;
+  // 0 beyond d_start; below 0 the potential of the clamped force, E_rep(0) - F_max d.
+  EXPECT_NEAR(sca::pairFieldEnergy(model, 0, 1, 0.05), 12.0 / (3.0 * 0.04) * 0.15 * 0.15 * 0.15, 1e-15);
+  EXPECT_NEAR(sca::pairFieldEnergy(model, 0, 1, 0.0), 12.0 * 0.2 / 3.0, 1e-15);
+  EXPECT_NEAR(sca::pairFieldEnergy(model, 0, 1, -0.01), 12.0 * 0.2 / 3.0 + 12.0 * 0.01, 1e-15);
+  EXPECT_EQ(sca::pairFieldEnergy(model, 0, 1, 0.25), 0.0);
+}
+
+TEST(PairRules, WithoutEmergencyLogicEveryPairGetsTheFieldAlone) {
+  AvoidanceParameters p = params();
+  p.emergency_logic = false;  // sca simulate's comparison runs without (37)
+  const FieldParameters field{0.15, 25.0};
+  PairMotion m;
+  m.d_dot_a = 0.3;  // the fast approach of FastApproachGetsMaxForceThenBrakes
+  m.d_dot_b = -0.3;
+  m.inv_mass_a = m.inv_mass_b = 0.1;
+  for (const double d : {0.05, 0.015, 0.004, -0.002}) {  // where (37) gives F_max, brakes (37.2), (37.1)
+    PairReport r = reportAt(d);
+    evaluatePair(p, field, m, r);
+    EXPECT_EQ(r.action, PairAction::kField) << d;
+    EXPECT_NEAR(r.force, repulsiveForce(d, field), 1e-12) << d;  // (15), clamped at F_max below 0
+    EXPECT_GT(r.damping, 0.0) << d;
+    EXPECT_GT(r.d_ke, r.d_os) << d;  // still reported, only not acted on
+  }
+  PairReport outside = reportAt(0.2);
+  evaluatePair(p, field, m, outside);
+  EXPECT_EQ(outside.action, PairAction::kOutside);
+  EXPECT_EQ(outside.force, 0.0);
 }
 
 }  // namespace

@@ -15,11 +15,11 @@ file(GLOB SCA_SIMBODY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cp
 list(REMOVE_ITEM SCA_SIMBODY_SOURCES ${SCA_SIMBODY_SIMTK_SOURCES})
 if(SCA_SIMBODY_SIMTK_SOURCES)
   sca_add_part(sca_simbody_simtk SOURCES ${SCA_SIMBODY_SIMTK_SOURCES} DEPS SimTKsimbody SimTKmath SimTKcommon
-    SEES backends/simbody/simtk_system.hpp)
+    SEES backends/simbody/simtk_system.hpp backends/simbody/simtk_tree.hpp backends/simbody/simtk_simulator.hpp)
   target_include_directories(sca_simbody_simtk PRIVATE ${Simbody_INCLUDE_DIR})
   target_compile_options(sca_simbody_simtk PRIVATE -UNDEBUG)
   set_target_properties(sca_simbody_simtk PROPERTIES CXX_STANDARD 17)
 endif()
 if(SCA_SIMBODY_SOURCES)
-  sca_add_part(sca_simbody SOURCES ${SCA_SIMBODY_SOURCES} SEES backends/simbody/simtk_system.hpp src/registry.hpp)
+  sca_add_part(sca_simbody SOURCES ${SCA_SIMBODY_SOURCES} SEES backends/simbody/simtk_system.hpp backends/simbody/body_specs.hpp src/registry.hpp)
 endif()

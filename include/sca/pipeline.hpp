@@ -83,6 +83,12 @@ struct PairReport {
   PairAction action = PairAction::kOutside;
 };
 
+/// The repulsion potential E_rep(d) (14) the controller gives the volume pair (a, b) of `model`
+/// at distance d [J]: the model's d_start and the smaller of the two volumes' F_max; 0 beyond
+/// d_start, extended below d = 0 with the clamped force F_max (-dE/dd = F everywhere). For
+/// clients that watch the field energy (sca simulate); defined in core/pair_rules.cpp.
+double pairFieldEnergy(const Model& model, VolumeIndex a, VolumeIndex b, double d);
+
 struct CycleOutput {
   CycleMode mode = CycleMode::kNormal;
   StopReason reason = StopReason::kNone;
