@@ -60,6 +60,7 @@ add_subdirectory(io)
 add_subdirectory(reference)
 add_subdirectory(optimized)
 add_subdirectory(backends)
+add_subdirectory(viewer)   # before tools/: sets SCA_VIEWER_DIST
 add_subdirectory(tools)
 
 if(SCA_BUILD_TESTS)

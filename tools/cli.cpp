@@ -41,7 +41,14 @@ ParsedArgs parseArgs(const Command& command, const std::vector<std::string>& arg
       for (const auto& o : command.options)
         if (o.name == name) spec = &o;
       if (!spec) throw UsageError("unknown option --" + name + " (see sca " + command.name + " --help)");
-      if (spec->value_name.empty()) {
+      if (!spec->value_name.empty() && spec->value_name.front() == '[') {
+        const auto allDigits = [](const std::string& t) {
+          return !t.empty() && t.find_first_not_of("0123456789") == std::string::npos;
+        };
+        if (inline_value) args.values[name] = *inline_value;
+        else if (i + 1 < argv.size() && allDigits(argv[i + 1])) args.values[name] = argv[++i];
+        else args.flags.insert(name);
+      } else if (spec->value_name.empty()) {
         if (inline_value) throw UsageError("option --" + name + " takes no value");
         args.flags.insert(name);
       } else if (inline_value) {
@@ -153,7 +160,7 @@ JsonWriter& JsonWriter::value(double v) {
     out_ << "null";
   } else {
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%.17g", v);
+    std::snprintf(buf, sizeof buf, "%.*g", digits_, v);
     out_ << buf;
   }
   return *this;

@@ -26,7 +26,9 @@ class UsageError : public std::runtime_error {
 
 struct OptionSpec {
   std::string name;        ///< without the leading "--"
-  std::string value_name;  ///< empty for a flag
+  /// Empty for a flag. In brackets ("[PORT]") the value is optional: given as --name=VALUE or
+  /// as a following all-digit argument; without one the option is recorded as a flag.
+  std::string value_name;
   std::string help;
 };
 
@@ -84,6 +86,8 @@ class JsonWriter {
   JsonWriter& value(const char* v) { return value(std::string_view(v)); }
   JsonWriter& value(const Eigen::Ref<const Eigen::VectorXd>& v);  ///< as an array
   JsonWriter& matrixRows(const Eigen::Ref<const Eigen::MatrixXd>& m);  ///< array of row arrays
+  /// Significant digits of the doubles written from now on (default 17: exact round trip).
+  JsonWriter& setSignificantDigits(int digits) { digits_ = digits; return *this; }
   template <class T>
   JsonWriter& field(std::string_view k, const T& v) { key(k); return value(v); }
 
@@ -92,6 +96,7 @@ class JsonWriter {
   std::ostream& out_;
   std::vector<bool> first_;  // per open container: no element written yet
   bool after_key_ = false;
+  int digits_ = 17;
 };
 
 }  // namespace sca::cli
