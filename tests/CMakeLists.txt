@@ -27,3 +27,16 @@ add_test(NAME consumer_project
          COMMAND ${CMAKE_COMMAND} -DSCA_BINARY_DIR=${PROJECT_BINARY_DIR} -DSCA_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DSCA_SANITIZE=${SCA_SANITIZE}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(consumer_project PROPERTIES LABELS integration TIMEOUT 300)
+
+# The viewer of `sca view` in headless Chromium (tests/viewer/browser_test.cjs; skipped, status 77,
+# when Debian's chromium is missing; not registered without node, see viewer/CMakeLists.txt).
+if(TARGET sca_viewer)
+  add_test(NAME viewer_browser
+           COMMAND ${SCA_NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/browser_test.cjs
+                   $<TARGET_FILE:sca_cli> ${PROJECT_BINARY_DIR}/viewer/node_modules ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/viewer_browser)
+  set_tests_properties(viewer_browser PROPERTIES LABELS integration TIMEOUT 600 SKIP_RETURN_CODE 77)
+else()
+  add_test(NAME viewer_browser COMMAND sh -c "echo 'SKIPPED: node/npm missing, the viewer was not built (scripts/install-deps.sh installs them)'; exit 77")
+  set_tests_properties(viewer_browser PROPERTIES LABELS integration SKIP_RETURN_CODE 77)
+endif()

@@ -50,6 +50,7 @@ function forceColour(force, fMax, action) {
 
 function fmt(v, digits = 4) {
   if (v === null || v === undefined || !Number.isFinite(v)) return '-';
+  if (Math.abs(v) < 1e-9) return '0';  // rounding-level values (e.g. 1e-14 N of damping at rest)
   return Number(v.toPrecision(digits)).toString();
 }
 
