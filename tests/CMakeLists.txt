@@ -22,6 +22,14 @@ if(TARGET cli_test)
   target_compile_definitions(cli_test PRIVATE SCA_CLI="$<TARGET_FILE:sca_cli>")
 endif()
 
+# `sca view`'s data and errors (tests/view_cli_test.cpp runs the binary, reads data.js as JSON).
+if(TARGET view_cli_test)
+  add_dependencies(view_cli_test sca_cli)
+  target_compile_definitions(view_cli_test PRIVATE SCA_CLI="$<TARGET_FILE:sca_cli>")
+  find_package(nlohmann_json 3 REQUIRED)
+  target_link_libraries(view_cli_test PRIVATE nlohmann_json::nlohmann_json)
+endif()
+
 # A separate project builds against the installed package.
 add_test(NAME consumer_project
          COMMAND ${CMAKE_COMMAND} -DSCA_BINARY_DIR=${PROJECT_BINARY_DIR} -DSCA_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DSCA_SANITIZE=${SCA_SANITIZE}

@@ -8,26 +8,13 @@
 
 #include <gtest/gtest.h>
 
+#include "support/cli_runner.hpp"
 #include "support/test_support.hpp"
 
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string out;  // stdout and stderr together
-};
-
-CliRun run(const std::string& args) {
-  CliRun r;
-  const std::string cmd = std::string(SCA_CLI) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf{};
-  while (const std::size_t n = fread(buf.data(), 1, buf.size(), pipe)) r.out.append(buf.data(), n);
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
-}
+using sca::test::CliRun;
+CliRun run(const std::string& args) { return sca::test::runCli(args); }
 
 std::string model(const std::string& name) { return (sca::test::modelsDir() / name).string(); }
 
