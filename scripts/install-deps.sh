@@ -19,7 +19,16 @@ packages=(
   libmujoco-dev            # test oracle for the MJCF reader (tests only)
   python3-matplotlib python3-numpy   # plots of benchmark and simulation results
   python3                  # bench table script
+  nlohmann-json3-dev       # sca view: reading sca simulate's summary.json
+  libcpp-httplib-dev       # sca view --serve: the page over HTTP on 127.0.0.1
+  chromium                 # headless browser of the viewer tests (tests/viewer/browser_test.cjs)
 )
+# node and npm build the viewer (viewer/CMakeLists.txt: npm ci, esbuild). Checked as commands, not
+# packages: a node from elsewhere (e.g. nodesource's, which bundles npm and conflicts with
+# Debian's npm package) is kept; Debian's nodejs + npm (node 18, npm 9) only when one is missing.
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  packages+=(nodejs npm)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
