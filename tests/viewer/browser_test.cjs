@@ -98,6 +98,11 @@ async function testConfiguration(context) {
   const counts = await page.locator('#pair-counts').innerText();
   check(/checked pairs 302, excluded pairs 76/.test(counts), `justin: counts shown ("${counts.slice(0, 48)}")`);
   compareScreenshot('justin', await page.screenshot());
+  // Hover: the head (unoccluded, on top) names itself and its link.
+  const [x, y] = await page.evaluate(() => window.scaViewer.volumeScreenPosition('head'));
+  await page.mouse.move(x, y);
+  const tip = await page.locator('#tooltip').innerText();
+  check(/^head — link head_link/.test(tip), `justin: hovering the head shows "${tip}"`);
   await page.close();
 }
 
@@ -125,6 +130,11 @@ async function testRun(context) {
   await slider.fill('60');
   check((await bodyData(page)).frame === '60', 'run: the slider sets frame 60');
   compareScreenshot('justin_run', await page.screenshot());
+  await page.locator('#play').click();
+  const played = await page.waitForFunction(() => Number(document.body.dataset.frame) > 60, null, { timeout: 30000 })
+    .then(() => true, () => false);
+  await page.locator('#play').click();
+  check(played, `run: Play advances the frame (now ${(await bodyData(page)).frame})`);
   await page.close();
 }
 

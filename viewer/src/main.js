@@ -330,6 +330,15 @@ function main() {
       const p = mesh.userData.volume.p_L[0];
       return new THREE.Vector3(p[0], p[1], p[2]).applyMatrix4(mesh.matrixWorld).toArray();
     },
+    /** Page coordinates of a volume's centre (for hover tests). */
+    volumeScreenPosition(volumeName) {
+      const mesh = volumeMeshes.find((m) => m.name === volumeName);
+      if (!mesh) return null;
+      mesh.updateWorldMatrix(true, false);
+      const c = mesh.geometry.boundingSphere.center.clone().applyMatrix4(mesh.matrixWorld).project(camera);
+      const rect = renderer.domElement.getBoundingClientRect();
+      return [rect.left + ((c.x + 1) / 2) * rect.width, rect.top + ((1 - c.y) / 2) * rect.height];
+    },
     setFrame: (f) => state.run && setFrame(f),
     frames: () => (state.run ? state.run.time.length : 0),
   };
