@@ -54,6 +54,9 @@ function fmt(v, digits = 4) {
   return Number(v.toPrecision(digits)).toString();
 }
 
+/** A distance [m] shown in millimetres, 0.1 mm resolution. */
+const mm = (v) => (Number.isFinite(v) ? (1000 * v).toFixed(1) : '-');
+
 function main() {
   const data = window.SCA_VIEW_DATA;
   const problem = validate(data);
@@ -152,6 +155,7 @@ function main() {
   // --- panel -------------------------------------------------------------------------------
   const name = (v) => data.volumes[v].name;
   const swatch = (v) => `<span class="swatch" style="background:${data.links[data.volumes[v].link].colour}"></span>`;
+  const volumeCell = (v) => `<td title="${name(v)} (link ${data.links[data.volumes[v].link].name})">${swatch(v)}${name(v)}</td>`;
   $('title').textContent = `${data.model.name}: ${data.counts.volumes} volumes`;
   $('summary').innerHTML =
     `<div>${data.model.dof} DoF; configuration <b>${data.configuration}</b>; cycle mode ${data.mode}` +
@@ -162,8 +166,8 @@ function main() {
     `Closest pairs at configuration "${data.configuration}" (${data.pairs.length}, one control cycle from rest)`;
   const pairsBody = $('pairs-table').querySelector('tbody');
   pairsBody.innerHTML = data.pairs.map((p) =>
-    `<tr><td>${swatch(p.volume_a)}${name(p.volume_a)}</td><td>${swatch(p.volume_b)}${name(p.volume_b)}</td>` +
-    `<td>${fmt(p.distance)}</td><td>${fmt(p.force)}</td><td>${fmt(p.damping)}</td><td>${p.action}</td></tr>`).join('');
+    `<tr>${volumeCell(p.volume_a)}${volumeCell(p.volume_b)}` +
+    `<td>${mm(p.distance)}</td><td>${fmt(p.force)}</td><td>${fmt(p.damping)}</td><td>${p.action}</td></tr>`).join('');
 
   // --- camera ------------------------------------------------------------------------------
   const box = new THREE.Box3();
@@ -236,6 +240,7 @@ function main() {
       if (p.action[f] === 'outside') return;
       active.push({ k, p });
     });
+    active.sort((x, y) => x.p.d[f] - y.p.d[f]);
     drawSegments(active.filter(({ p }) => p.points[f].length === 6).map(({ p }) => ({
       va: p.volume_a, vb: p.volume_b, a: p.points[f].slice(0, 3), b: p.points[f].slice(3), force: p.F_rep[f], action: p.action[f],
     })));
@@ -243,8 +248,8 @@ function main() {
     $('time-label').textContent = `t = ${run.time[f].toFixed(3)} s`;
     const body = $('active-table').querySelector('tbody');
     body.innerHTML = active.map(({ k, p }) =>
-      `<tr data-pair="${k}"${k === state.pair ? ' class="selected"' : ''}><td>${swatch(p.volume_a)}${name(p.volume_a)}</td>` +
-      `<td>${swatch(p.volume_b)}${name(p.volume_b)}</td><td>${fmt(p.d[f])}</td><td>${fmt(p.F_rep[f])}</td>` +
+      `<tr data-pair="${k}"${k === state.pair ? ' class="selected"' : ''}>${volumeCell(p.volume_a)}${volumeCell(p.volume_b)}` +
+      `<td>${mm(p.d[f])}</td><td>${fmt(p.F_rep[f])}</td>` +
       `<td>${fmt(p.F_damp[f])}</td><td>${p.action[f]}</td></tr>`).join('') ||
       '<tr><td colspan="6" class="muted">none</td></tr>';
     drawPairCurves($('plots'), run.time, run.pairs[state.pair], run.time[f], {
