@@ -137,6 +137,28 @@ TEST(View, RunFramesArePosedByForwardKinematicsOfTheTrajectory) {
   EXPECT_EQ(run["min_distance_pair"], summary["runs"][0]["min_distance_pair"]);
 }
 
+TEST(View, ReadsTheOutputOfSimulate) {
+  const fs::path run_dir = sca::test::scratchDir("view_simulated");
+  const CliRun sim = runCli("simulate " + justin() + " --scenario throw --zeta 0,0.7 --out " + run_dir.string());
+  ASSERT_EQ(sim.status, 0) << sim.out;
+  const fs::path out = sca::test::scratchDir("view_simulated_page");
+  const CliRun r = runCli("view " + justin() + " --run " + run_dir.string() + " --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const nlohmann::json data = readData(out);
+  const nlohmann::json summary = nlohmann::json::parse(readFile(run_dir / "summary.json"));
+  ASSERT_EQ(data["run"]["runs"].size(), summary["runs"].size());
+  for (std::size_t k = 0; k < summary["runs"].size(); ++k) {
+    const nlohmann::json& run = data["run"]["runs"][k];
+    const std::size_t cycles = summary["runs"][k]["cycles"].get<std::size_t>();
+    EXPECT_EQ(run["cycles"], cycles);
+    const std::size_t stride = run["stride"].get<std::size_t>();
+    EXPECT_LE(run["time"].size(), 601u);  // at most kMaxRunFrames + the last cycle
+    EXPECT_EQ(run["time"].size(), (cycles + stride - 1) / stride + ((cycles - 1) % stride != 0 ? 1 : 0));
+    EXPECT_EQ(run["crucial_pair"], summary["runs"][k]["crucial_pair"]);
+    EXPECT_GT(run["pairs"].size(), 0u);
+  }
+}
+
 TEST(View, BadInputIsAOneLineError) {
   const std::string out = " --out " + sca::test::scratchDir("view_bad_out").string();
   expectOneLineError(runCli("view " + justin()), 2, "--out DIR is required", "no --out");

@@ -116,6 +116,7 @@ void writeRuns(JsonWriter& j, const Model& model, const RunData& run_data) {
     }
     j.beginObject().field("scenario", run.scenario).field("zeta", run.zeta).field("min_distance", run.min_distance);
     j.key("min_distance_pair").beginArray().value(run.min_distance_pair_a).value(run.min_distance_pair_b).endArray();
+    j.key("crucial_pair").beginArray().value(run.crucial_pair_a).value(run.crucial_pair_b).endArray();
     j.field("cycles", rows).field("stride", stride);
     j.key("time").beginArray();
     for (const std::size_t r : traj_rows) j.value(run.trajectory_time[r]);

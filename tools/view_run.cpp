@@ -189,6 +189,10 @@ RunData readRun(const fs::path& dir, const Model& model) {
         run.min_distance_pair_a = entry.at("min_distance_pair")[0].get<std::string>();
         run.min_distance_pair_b = entry.at("min_distance_pair")[1].get<std::string>();
       }
+      if (entry.contains("crucial_pair") && entry.at("crucial_pair").size() == 2) {
+        run.crucial_pair_a = entry.at("crucial_pair")[0].get<std::string>();
+        run.crucial_pair_b = entry.at("crucial_pair")[1].get<std::string>();
+      }
       readPairCsv(dir / member(entry, "csv", summary_path).get<std::string>(), model, run);
       readTrajectoryCsv(dir / member(entry, "trajectory", summary_path).get<std::string>(), model, run);
       data.runs.push_back(std::move(run));

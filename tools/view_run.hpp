@@ -23,6 +23,7 @@ struct RunRecord {
   std::string scenario;
   double zeta = 0.0;
   std::string min_distance_pair_a, min_distance_pair_b;  ///< volume names, may be empty
+  std::string crucial_pair_a, crucial_pair_b;  ///< summary "crucial_pair" (Fig. 8's pair), may be empty
   double min_distance = 0.0;
   std::vector<double> time;             ///< pair CSV rows [s]
   std::vector<double> kinetic_energy;   ///< [J]

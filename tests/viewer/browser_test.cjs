@@ -138,6 +138,30 @@ async function testRun(context) {
   await page.close();
 }
 
+/** The page on real `sca simulate` output (not compared with a stored screenshot: the simulator
+ * evolves on its own; SCA_UPDATE_SCREENSHOTS=1 stores it for the README). */
+async function testSimulatedRun(context) {
+  const simDir = path.join(workDir, 'simulated');
+  fs.rmSync(simDir, { recursive: true, force: true });
+  execFileSync(scaBinary, ['simulate', 'models/justin', '--scenario', 'throw', '--zeta', '0.7', '--out', simDir], { stdio: 'ignore' });
+  const dir = scaView(['models/justin', '--config', 'arms_in_front', '--run', simDir], path.join(workDir, 'justin_throw'));
+  const { page, errors } = await openPage(context, `file://${dir}/index.html`);
+  check(errors.length === 0, `simulated throw: the page loads without a console error (${errors.join(' | ') || 'none'})`);
+  const slider = page.locator('#time-slider');
+  const frames = Number(await slider.getAttribute('max')) + 1;
+  const before = await page.evaluate(() => window.scaViewer.volumeWorldPosition('left_hand'));
+  await slider.fill(String(Math.round(frames * 0.45)));
+  const after = await page.evaluate(() => window.scaViewer.volumeWorldPosition('left_hand'));
+  const moved = Math.hypot(after[0] - before[0], after[1] - before[1], after[2] - before[2]);
+  check(frames > 100 && moved > 0.01, `simulated throw: ${frames} frames; the slider moves left_hand by ${moved.toFixed(3)} m`);
+  const selected = await page.locator('#pair-select option:checked').innerText();
+  check(selected.length > 0, `simulated throw: curves of "${selected}" (the summary's crucial pair)`);
+  const png = await page.screenshot();
+  fs.writeFileSync(path.join(workDir, 'justin_throw.png'), png);
+  if (process.env.SCA_UPDATE_SCREENSHOTS === '1') fs.writeFileSync(path.join(resultsDir, 'justin_throw.png'), png);
+  await page.close();
+}
+
 async function testBadData(context) {
   const base = scaView(['models/justin'], path.join(workDir, 'bad_missing'));
   fs.rmSync(path.join(base, 'data.js'));
@@ -202,6 +226,7 @@ async function testServe(context) {
     });
     await testConfiguration(context);
     await testRun(context);
+    await testSimulatedRun(context);
     await testBadData(context);
     await testServe(context);
   } catch (e) {

@@ -266,8 +266,11 @@ function main() {
     slider.max = String(run.time.length - 1);
     const pairSelect = $('pair-select');
     pairSelect.innerHTML = run.pairs.map((p, k) => `<option value="${k}">${name(p.volume_a)} | ${name(p.volume_b)}</option>`).join('');
-    // Default: the run's closest pair (summary "min_distance_pair"), else the pair of least d.
-    let best = run.pairs.findIndex((p) => name(p.volume_a) === run.min_distance_pair[0] && name(p.volume_b) === run.min_distance_pair[1]);
+    // Default: the run's crucial pair (summary "crucial_pair", the pair of Fig. 8), else its
+    // closest pair ("min_distance_pair"), else the pair of least d.
+    const findPair = (pair) => (pair ? run.pairs.findIndex((p) => name(p.volume_a) === pair[0] && name(p.volume_b) === pair[1]) : -1);
+    let best = findPair(run.crucial_pair);
+    if (best < 0) best = findPair(run.min_distance_pair);
     if (best < 0) {
       let least = Infinity;
       run.pairs.forEach((p, k) => { const m = Math.min(...p.d); if (m < least) { least = m; best = k; } });
@@ -297,7 +300,8 @@ function main() {
     const tick = (now) => {
       if (!state.playing) return;
       const run = state.run;
-      const t = run.time[state.frame] + (last === null ? 0 : (now - last) / 1000);
+      const speed = Number($('speed').value) || 1;
+      const t = run.time[state.frame] + (last === null ? 0 : (speed * (now - last)) / 1000);
       last = now;
       let f = state.frame;
       while (f + 1 < run.time.length && run.time[f + 1] <= t) ++f;
