@@ -10,6 +10,7 @@
 #include "sca/distance.hpp"
 #include "sca/errors.hpp"
 #include "sca/kinematics.hpp"
+#include "sca/mesh.hpp"
 #include "sca/model_io.hpp"
 #include "sca/pipeline.hpp"
 #include "tools/cli.hpp"
@@ -173,6 +174,20 @@ void writeRuns(JsonWriter& j, const Model& model, const RunData& run_data) {
   j.endArray();
 }
 
+/// A fitted volume's source mesh in its link frame (X_LM applied), for the wireframe beside it:
+/// {"file", "vertices": [x, y, z, ...], "triangles": [i, j, k, ...]}.
+void writeMesh(JsonWriter& j, const CollisionVolume& v) {
+  const TriangleMesh mesh = loadCollisionMesh(v.mesh_path, v.mesh_scale);
+  j.key("mesh").beginObject().field("file", v.mesh_path.filename().string()).key("vertices").beginArray();
+  for (const Eigen::Vector3d& p_M : mesh.vertices) {
+    const Eigen::Vector3d p_L = v.X_LM * p_M;
+    j.value(p_L.x()).value(p_L.y()).value(p_L.z());
+  }
+  j.endArray().key("triangles").beginArray();
+  for (const auto& t : mesh.triangles) j.value(t[0]).value(t[1]).value(t[2]);
+  j.endArray().endObject();
+}
+
 /// data.js: `window.SCA_VIEW_DATA = {...};` (a script, not JSON fetched at run time, so the page
 /// opens from file:// where fetch() of a local file is refused).
 void writeData(std::ostream& out, const Model& model, const std::string& configuration, const Eigen::VectorXd& q,
@@ -208,7 +223,9 @@ void writeData(std::ostream& out, const Model& model, const std::string& configu
     j.beginObject().field("name", v.name).field("link", v.link).field("radius", v.radius).field("F_max", v.F_max);
     j.field("source", v.source).key("p_L").beginArray();
     for (const auto& p : v.p_L) writeVector(j, p);
-    j.endArray().endObject();
+    j.endArray();
+    if (!v.mesh_path.empty()) writeMesh(j, v);
+    j.endObject();
   }
   j.endArray();
   j.field("mode", toString(cycle.mode)).field("reason", toString(cycle.reason));
