@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sca/kinematics.hpp"
+#include "sca/mesh.hpp"
 #include "sca/model_io.hpp"
 #include "sca/pipeline.hpp"
 #include "support/cli_runner.hpp"
@@ -157,6 +158,33 @@ TEST(View, ReadsTheOutputOfSimulate) {
     EXPECT_EQ(run["crucial_pair"], summary["runs"][k]["crucial_pair"]);
     EXPECT_GT(run["pairs"].size(), 0u);
   }
+}
+
+TEST(View, FittedVolumesCarryTheirMeshInTheLinkFrame) {
+  const fs::path out = sca::test::scratchDir("view_fitted");
+  const std::string panda = (sca::test::modelsDir() / "erd_panda").string();
+  const CliRun r = runCli("view " + panda + " --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const nlohmann::json data = readData(out);
+  const sca::Model model = sca::loadModel(panda);
+  std::size_t with_mesh = 0;
+  for (std::size_t v = 0; v < model.volumes.size(); ++v) {
+    const sca::CollisionVolume& volume = model.volumes[v];
+    const nlohmann::json& written = data["volumes"][v];
+    ASSERT_EQ(written.contains("mesh"), !volume.mesh_path.empty()) << volume.name;
+    if (volume.mesh_path.empty()) continue;
+    ++with_mesh;
+    const sca::TriangleMesh mesh = sca::loadCollisionMesh(volume.mesh_path, volume.mesh_scale);
+    const auto& vertices = written["mesh"]["vertices"];
+    const auto& triangles = written["mesh"]["triangles"];
+    ASSERT_EQ(vertices.size(), 3 * mesh.vertices.size()) << volume.name;
+    ASSERT_EQ(triangles.size(), 3 * mesh.triangles.size()) << volume.name;
+    for (std::size_t k = 0; k < mesh.vertices.size(); k += 97) {  // a sample of the vertices
+      const Eigen::Vector3d p_L = volume.X_LM * mesh.vertices[k];
+      for (int i = 0; i < 3; ++i) expectNearData(vertices[3 * k + i], p_L[i], volume.name);
+    }
+  }
+  EXPECT_GT(with_mesh, 0u);
 }
 
 TEST(View, BadInputIsAOneLineError) {
