@@ -22,6 +22,14 @@ if(TARGET cli_test)
   target_compile_definitions(cli_test PRIVATE SCA_CLI="$<TARGET_FILE:sca_cli>")
 endif()
 
+# `sca view`'s data and errors (tests/view_cli_test.cpp runs the binary, reads data.js as JSON).
+if(TARGET view_cli_test)
+  add_dependencies(view_cli_test sca_cli)
+  target_compile_definitions(view_cli_test PRIVATE SCA_CLI="$<TARGET_FILE:sca_cli>")
+  find_package(nlohmann_json 3 REQUIRED)
+  target_link_libraries(view_cli_test PRIVATE nlohmann_json::nlohmann_json)
+endif()
+
 # A separate project builds against the installed package.
 add_test(NAME consumer_project
          COMMAND ${CMAKE_COMMAND} -DSCA_BINARY_DIR=${PROJECT_BINARY_DIR} -DSCA_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DSCA_SANITIZE=${SCA_SANITIZE}
@@ -75,3 +83,16 @@ add_test(NAME layout_core_links_no_implementation
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/layout/no_shared_objects.cmake)
 set_tests_properties(layout_optimized_links_no_reference layout_reference_links_no_optimized
                      layout_core_links_no_implementation PROPERTIES LABELS layout)
+
+# The viewer of `sca view` in headless Chromium (tests/viewer/browser_test.cjs; skipped, status 77,
+# when Debian's chromium is missing; not registered without node, see viewer/CMakeLists.txt).
+if(TARGET sca_viewer)
+  add_test(NAME viewer_browser
+           COMMAND ${SCA_NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/browser_test.cjs
+                   $<TARGET_FILE:sca_cli> ${PROJECT_BINARY_DIR}/viewer/node_modules ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/viewer_browser)
+  set_tests_properties(viewer_browser PROPERTIES LABELS integration TIMEOUT 600 SKIP_RETURN_CODE 77)
+else()
+  add_test(NAME viewer_browser COMMAND sh -c "echo 'SKIPPED: node/npm missing, the viewer was not built (scripts/install-deps.sh installs them)'; exit 77")
+  set_tests_properties(viewer_browser PROPERTIES LABELS integration SKIP_RETURN_CODE 77)
+endif()
