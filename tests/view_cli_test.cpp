@@ -72,7 +72,8 @@ TEST(View, DataEqualsTheLibrarysPosesAndClosestPairs) {
   sca::computeLinkPoses(model, q, X_WL);
   auto pipeline = sca::makePipeline(model, sca::PipelineOptions{"reference", "", ""});
   sca::CycleOutput cycle = pipeline->makeOutput();
-  pipeline->step(sca::CycleInput{q, Eigen::VectorXd::Zero(model.dof()), {}}, cycle);
+  const Eigen::VectorXd qd_rest = Eigen::VectorXd::Zero(model.dof());
+  pipeline->step(sca::CycleInput{q, qd_rest}, cycle);
 
   ASSERT_EQ(data["volumes"].size(), 28u);
   EXPECT_EQ(data["counts"]["checked_pairs"], model.checked_pairs.size());

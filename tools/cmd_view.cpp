@@ -195,7 +195,8 @@ void writeData(std::ostream& out, const Model& model, const std::string& configu
   std::vector<Eigen::Isometry3d> X_WL(model.kinematics.links.size());
   computeLinkPoses(model, q, X_WL);
   const std::unique_ptr<Pipeline> pipeline = makePipeline(model, PipelineOptions{"reference", "", ""});
-  CycleInput in{q, Eigen::VectorXd::Zero(model.dof()), {}};
+  const Eigen::VectorXd qd_rest = Eigen::VectorXd::Zero(model.dof());  // one cycle from rest
+  CycleInput in{q, qd_rest};
   CycleOutput cycle = pipeline->makeOutput();
   pipeline->step(in, cycle);
 
