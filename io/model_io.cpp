@@ -1,38 +1,48 @@
-// loadModel: find the files, read URDF, SSV, URDF volumes, SRDF, then validate (finalizeModel).
+// loadModel: find the files, read URDF or MJCF, SSV, volumes from geometry, SRDF, then validate
+// (finalizeModel).
 #include "sca/model_io.hpp"
 
 #include <algorithm>
 
 #include "sca/errors.hpp"
 #include "io/loaders.hpp"
+#include "io/mjcf.hpp"
 
 namespace sca {
 namespace {
+
+/// The kinematics file of a model directory: NAME.urdf, else NAME.xml (MJCF), else its one .urdf.
+std::filesystem::path modelFileIn(const std::filesystem::path& path, const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const std::string stem = dir.filename().string();
+  for (const char* ext : {".urdf", ".xml"})
+    if (fs::exists(dir / (stem + ext))) return dir / (stem + ext);
+  std::vector<fs::path> found;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.path().extension() == ".urdf") found.push_back(e.path());
+  if (found.size() != 1)
+    throw ModelError(path.string() + ": model directory must hold " + stem + ".urdf or " + stem + ".xml" +
+                     (found.empty() ? std::string(" (no .urdf file found)") : std::string(" (several .urdf files, none named so)")));
+  return found.front();
+}
 
 ModelSources locate(const std::filesystem::path& path) {
   namespace fs = std::filesystem;
   ModelSources s;
   std::error_code ec;
+  fs::path file;
   if (fs::is_directory(path, ec)) {
-    const fs::path dir = fs::weakly_canonical(path, ec);
-    const std::string stem = dir.filename().string();
-    s.urdf = dir / (stem + ".urdf");
-    if (!fs::exists(s.urdf)) {
-      std::vector<fs::path> found;
-      for (const auto& e : fs::directory_iterator(dir, ec))
-        if (e.path().extension() == ".urdf") found.push_back(e.path());
-      if (found.size() != 1)
-        throw ModelError(path.string() + ": model directory must hold " + stem + ".urdf" +
-                         (found.empty() ? std::string(" (no .urdf file found)") : std::string(" (several .urdf files, none named so)")));
-      s.urdf = found.front();
-    }
+    file = modelFileIn(path, fs::weakly_canonical(path, ec));
   } else if (fs::exists(path, ec)) {
-    if (path.extension() != ".urdf") throw ModelError(path.string() + ": expected a model directory or a .urdf file");
-    s.urdf = path;
+    if (path.extension() != ".urdf" && path.extension() != ".xml")
+      throw ModelError(path.string() + ": expected a model directory, a .urdf or a .xml (MJCF) file");
+    file = path;
   } else {
     throw ModelError(path.string() + ": no such model directory or file");
   }
-  const fs::path base = s.urdf.parent_path() / s.urdf.stem();
+  (file.extension() == ".xml" ? s.mjcf : s.urdf) = file;
+  const fs::path base = file.parent_path() / file.stem();
   s.srdf = base.string() + ".srdf";
   s.ssv = base.string() + ".ssv.yaml";
   if (!fs::exists(s.srdf)) s.srdf.clear();
@@ -40,20 +50,44 @@ ModelSources locate(const std::filesystem::path& path) {
   return s;
 }
 
+/// MJCF: tree and inertias, SSV, geom volumes and MuJoCo's contact filters, keyframes.
+void readMjcfModel(Model& model, const LoadOptions& options) {
+  detail::mjcf::Contents mjcf = detail::mjcf::readMjcf(model.sources.mjcf);
+  model.name = mjcf.model_name;
+  model.kinematics = std::move(mjcf.kinematics);
+  if (mjcf.gravity) model.params.gravity_W = *mjcf.gravity;  // the SSV file may override it
+  std::vector<std::string> covered;
+  std::optional<std::vector<int>> groups = options.mjcf_collision_groups;
+  if (!model.sources.ssv.empty()) {
+    covered = detail::readSsv(model.sources.ssv, model);
+    if (!groups) groups = detail::mjcf::readSsvCollisionGroups(model.sources.ssv);
+  }
+  model.configurations = std::move(mjcf.keyframes);
+  model.notes = std::move(mjcf.notes);
+  detail::mjcf::addMjcfVolumes(mjcf, covered, groups, model);
+  model.ignored = mjcf.ignored.list();
+}
+
 }  // namespace
 
-Model loadModel(const std::filesystem::path& model_path) {
+Model loadModel(const std::filesystem::path& model_path) { return loadModel(model_path, LoadOptions{}); }
+
+Model loadModel(const std::filesystem::path& model_path, const LoadOptions& options) {
   Model model;
   model.sources = locate(model_path);
-  detail::UrdfContents urdf = detail::readUrdf(model.sources.urdf);
-  model.name = urdf.robot_name;
-  model.kinematics = std::move(urdf.kinematics);
-  std::vector<std::string> covered;
-  if (!model.sources.ssv.empty()) covered = detail::readSsv(model.sources.ssv, model);
-  // Volumes from URDF geometry go after the SSV ones, link by link.
-  detail::addUrdfVolumes(model.sources.urdf, urdf.collisions, covered, model);
+  if (!model.sources.mjcf.empty()) {
+    readMjcfModel(model, options);
+  } else {
+    detail::UrdfContents urdf = detail::readUrdf(model.sources.urdf);
+    model.name = urdf.robot_name;
+    model.kinematics = std::move(urdf.kinematics);
+    std::vector<std::string> covered;
+    if (!model.sources.ssv.empty()) covered = detail::readSsv(model.sources.ssv, model);
+    // Volumes from URDF geometry go after the SSV ones, link by link.
+    detail::addUrdfVolumes(model.sources.urdf, urdf.collisions, covered, model);
+  }
   if (!model.sources.srdf.empty()) detail::readSrdf(model.sources.srdf, model);
-  std::string origin = model.sources.urdf.string();
+  std::string origin = (model.sources.mjcf.empty() ? model.sources.urdf : model.sources.mjcf).string();
   if (!model.sources.ssv.empty()) origin += " + " + model.sources.ssv.filename().string();
   if (!model.sources.srdf.empty()) origin += " + " + model.sources.srdf.filename().string();
   finalizeModel(model, origin);

@@ -89,7 +89,7 @@ std::vector<std::string> readSsv(const std::filesystem::path& file, Model& model
     throw ModelError(file.string() + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
   }
   if (root.IsNull()) return {};
-  r.checkKeys(root, {"name", "parameters", "control", "volumes", "ignore_urdf_collision"}, "top level");
+  r.checkKeys(root, {"name", "parameters", "control", "volumes", "ignore_urdf_collision", "collision_groups"}, "top level");
 
   if (const YAML::Node p = root["parameters"]) {
     r.checkKeys(p, {"d_start", "F_max", "n_p", "zeta", "d_geom", "d_os", "admittance", "cycle_period", "gravity",

@@ -27,3 +27,16 @@ add_test(NAME consumer_project
          COMMAND ${CMAKE_COMMAND} -DSCA_BINARY_DIR=${PROJECT_BINARY_DIR} -DSCA_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DSCA_SANITIZE=${SCA_SANITIZE}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(consumer_project PROPERTIES LABELS integration TIMEOUT 300)
+
+# The MJCF reader against MuJoCo (tests/mjcf_mujoco_test.cpp): Debian's libmujoco-dev is a test
+# dependency only; without it the test reports itself skipped.
+find_package(mujoco QUIET)
+if(TARGET mjcf_mujoco_test)
+  if(mujoco_FOUND)
+    target_link_libraries(mjcf_mujoco_test PRIVATE mujoco::mujoco)
+    target_compile_definitions(mjcf_mujoco_test PRIVATE SCA_HAVE_MUJOCO=1)
+  else()
+    message(STATUS "libmujoco not found: mjcf_mujoco_test will be skipped")
+    target_compile_definitions(mjcf_mujoco_test PRIVATE SCA_HAVE_MUJOCO=0)
+  endif()
+endif()

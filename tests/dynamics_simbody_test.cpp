@@ -93,7 +93,7 @@ TEST_P(SimbodyOnRobotModels, AgreesWithReference) {
   report(GetParam(), compareBackends(model, 23, 50, GetParam()));
 }
 
-INSTANTIATE_TEST_SUITE_P(Models, SimbodyOnRobotModels, ::testing::Values("justin", "baxter", "panda"));
+INSTANTIATE_TEST_SUITE_P(Models, SimbodyOnRobotModels, ::testing::Values("justin", "baxter", "panda", "mujoco_humanoid", "mjcf_torso"));
 
 }  // namespace
 }  // namespace sca

@@ -1,5 +1,7 @@
 #include "tools/cli.hpp"
 
+#include "sca/model_io.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -78,9 +80,36 @@ void printHelp(const Command& command, std::ostream& out) {
   out << "  --help                    this text\n";
 }
 
+std::vector<OptionSpec> modelOptions() {
+  return {{"collision-groups", "G1,G2,...", "MJCF: the geom groups that are collision geometry (README.md, MJCF)"}};
+}
+
+Model loadModelArg(const ParsedArgs& args) {
+  LoadOptions options;
+  if (const auto groups = args.value("collision-groups")) {
+    std::vector<int> list;
+    std::stringstream ss(*groups);
+    for (std::string item; std::getline(ss, item, ',');) {
+      std::size_t used = 0;
+      int g = 0;
+      try {
+        g = std::stoi(item, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (item.empty() || used != item.size()) throw UsageError("--collision-groups: '" + item + "' is not a whole number");
+      list.push_back(g);
+    }
+    options.mjcf_collision_groups = list;
+  }
+  return loadModel(args.positional[0], options);
+}
+
 std::vector<OptionSpec> configurationOptions() {
-  return {{"config", "NAME", "a named configuration of the SRDF (e.g. home, arms_crossed)"},
-          {"q", "V1,V2,...", "joint positions in the model's q order (sca info --json: joints)"}};
+  auto o = modelOptions();
+  o.push_back({"config", "NAME", "a named configuration of the SRDF (e.g. home, arms_crossed)"});
+  o.push_back({"q", "V1,V2,...", "joint positions in the model's q order (sca info --json: joints)"});
+  return o;
 }
 
 Eigen::VectorXd parseVector(const std::string& text, std::int32_t expected_size, const std::string& what) {

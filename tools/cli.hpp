@@ -58,7 +58,11 @@ const std::vector<Command>& commands();
 ParsedArgs parseArgs(const Command& command, const std::vector<std::string>& argv);
 void printHelp(const Command& command, std::ostream& out);
 
-/// Options shared by commands that take a configuration.
+/// Options of every command that reads a model (--collision-groups for MJCF files).
+std::vector<OptionSpec> modelOptions();
+/// Load the model named by the first positional argument with the modelOptions() given.
+Model loadModelArg(const ParsedArgs& args);
+/// Options shared by commands that take a configuration (modelOptions() included).
 std::vector<OptionSpec> configurationOptions();
 /// The q selected by --config NAME or --q v1,v2,... (default: all zeros).
 /// Throws UsageError for an unknown configuration or a q of the wrong length / non-number.

@@ -11,7 +11,7 @@ namespace sca::cli {
 namespace {
 
 int runCycle(const ParsedArgs& args, std::ostream& out) {
-  Model model = loadModel(args.positional[0]);
+  Model model = loadModelArg(args);
   if (args.has("coupled")) model.params.coupled_reflected_mass = true;
   PipelineOptions options;
   if (auto v = args.value("implementation")) options.implementation = *v;

@@ -13,7 +13,7 @@ namespace sca::cli {
 namespace {
 
 int runDynamics(const ParsedArgs& args, std::ostream& out) {
-  const Model model = loadModel(args.positional[0]);
+  const Model model = loadModelArg(args);
   const Eigen::VectorXd q = selectConfiguration(model, args);
   const std::string backend_name = args.value("backend").value_or("reference");
   // An unknown name throws std::invalid_argument: main reports it as a usage error (status 2).

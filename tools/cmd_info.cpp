@@ -9,7 +9,7 @@ namespace sca::cli {
 namespace {
 
 int runInfo(const ParsedArgs& args, std::ostream& out) {
-  const Model model = loadModel(args.positional[0]);
+  const Model model = loadModelArg(args);
   std::map<std::string, int> by_reason;
   for (const auto& e : model.excluded_pairs) ++by_reason[e.reason];
   if (args.has("json")) {
@@ -38,12 +38,21 @@ int runInfo(const ParsedArgs& args, std::ostream& out) {
     for (const auto& c : model.configurations) j.value(c.name);
     j.endArray();
     j.key("files").beginObject().field("urdf", model.sources.urdf.string())
-        .field("srdf", model.sources.srdf.string()).field("ssv", model.sources.ssv.string()).endObject();
+        .field("srdf", model.sources.srdf.string()).field("ssv", model.sources.ssv.string());
+    if (!model.sources.mjcf.empty()) j.field("mjcf", model.sources.mjcf.string());
+    j.endObject();
+    j.field("format", model.sources.mjcf.empty() ? "urdf" : "mjcf");
+    j.key("notes").beginArray();
+    for (const auto& n : model.notes) j.value(n);
+    j.endArray().key("ignored").beginArray();
+    for (const auto& n : model.ignored) j.value(n);
+    j.endArray();
     j.endObject();
     out << "\n";
     return 0;
   }
-  out << "model        " << model.name << "  (" << model.sources.urdf.string() << ")\n";
+  const auto& file = model.sources.mjcf.empty() ? model.sources.urdf : model.sources.mjcf;
+  out << "model        " << model.name << "  (" << file.string() << ")\n";
   out << "dof          " << model.dof() << "  (torque " << model.dofTorque() << ", position " << model.dofPosition() << ")\n";
   out << "links        " << model.kinematics.links.size() << ", mass " << std::fixed << std::setprecision(3)
       << model.totalMass() << " kg\n";
@@ -58,18 +67,27 @@ int runInfo(const ParsedArgs& args, std::ostream& out) {
     out << "  " << std::setw(3) << i << "  " << std::left << std::setw(28) << joint.name << std::setw(10)
         << toString(joint.type) << toString(joint.mode) << std::right << (joint.mimics ? "  (mimics " + *joint.mimics + ", treated as independent)" : "") << "\n";
   }
+  for (const auto& n : model.notes) out << "note: " << n << "\n";
+  if (!model.ignored.empty())
+    out << model.ignored.size() << " kinds of elements and attributes not read (sca info --json: ignored)\n";
   return 0;
+}
+
+std::vector<OptionSpec> infoOptions() {
+  auto o = modelOptions();
+  o.push_back({"json", "", "machine-readable output"});
+  return o;
 }
 
 const Registrar kInfo{Command{
     "info",
     "what a model holds: DoF by control mode, joints in q order, volumes, pairs, mass",
     {"MODEL"},
-    {{"json", "", "machine-readable output"}},
-    "MODEL is a model directory (holding <name>.urdf, optionally <name>.srdf and <name>.ssv.yaml)\n"
-    "or a .urdf file whose siblings are found the same way.\n"
+    infoOptions(),
+    "MODEL is a model directory (holding <name>.urdf or <name>.xml (MJCF), optionally <name>.srdf\n"
+    "and <name>.ssv.yaml) or a .urdf or .xml file whose siblings are found the same way.\n"
     "JSON keys: name, dof, dof_torque, dof_position, joints, links, volumes, points, checked_pairs,\n"
-    "excluded_pairs {total, by_reason}, mass_kg, configurations, files.",
+    "excluded_pairs {total, by_reason}, mass_kg, configurations, files, format, notes, ignored.",
     runInfo}};
 
 }  // namespace

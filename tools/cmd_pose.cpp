@@ -9,7 +9,7 @@ namespace sca::cli {
 namespace {
 
 int runPose(const ParsedArgs& args, std::ostream& out) {
-  const Model model = loadModel(args.positional[0]);
+  const Model model = loadModelArg(args);
   const Eigen::VectorXd q = selectConfiguration(model, args);
   std::vector<Eigen::Isometry3d> X_WL(model.kinematics.links.size());
   computeLinkPoses(model, q, X_WL);

@@ -145,6 +145,7 @@ struct NamedConfiguration {
 
 struct ModelSources {
   std::filesystem::path urdf, srdf, ssv;  ///< empty where the file was absent
+  std::filesystem::path mjcf;             ///< the MJCF file when the model is MuJoCo XML (urdf empty)
 };
 
 struct Model {
@@ -156,6 +157,11 @@ struct Model {
   std::vector<ExcludedPair> excluded_pairs;
   AvoidanceParameters params;
   std::vector<NamedConfiguration> configurations;
+  /// How the reader mapped the file where sca's model differs from it (e.g. an MJCF free joint
+  /// taken as a fixed base); `sca info` prints them.
+  std::vector<std::string> notes;
+  /// Elements and attributes of the file that sca does not read ("file:line: <tendon>").
+  std::vector<std::string> ignored;
 
   std::int32_t dof() const { return kinematics.dof(); }
   std::int32_t dofTorque() const;

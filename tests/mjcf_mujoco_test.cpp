@@ -1,0 +1,290 @@
+// The MJCF reader against MuJoCo itself (Debian's libmujoco 2.2.2, a test dependency only): the
+// same file loaded by both, compared at seeded configurations — every body's world pose, every
+// body's mass, centre of mass and inertia (also where MuJoCo computes them from geoms), every geom's
+// type, size and world placement, every volume's generating points against the geom it came from,
+// joint limits, keyframes, and the checked pairs against MuJoCo's own contact filter.
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "io/mjcf.hpp"
+#include "sca/kinematics.hpp"
+#include "sca/model_io.hpp"
+#include "support/test_support.hpp"
+
+#if SCA_HAVE_MUJOCO
+#include <mujoco/mujoco.h>
+#endif
+
+namespace sca {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Tolerances: both sides compose the same rotations in double precision; measured differences
+// are rounding-level (<= 1e-15 m); the issue's bound is 1e-9.
+constexpr double kPoseTolerance = 1e-9;      // [m] and rotation-matrix entries
+constexpr double kInertiaRelative = 1e-9;    // relative to the body's largest inertia entry
+constexpr int kConfigurations = 50;
+
+fs::path humanoid() { return test::modelsDir() / "mujoco_humanoid" / "mujoco_humanoid.xml"; }
+fs::path torso() { return test::modelsDir() / "mjcf_torso" / "mjcf_torso.xml"; }
+
+void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+#if SCA_HAVE_MUJOCO
+
+struct MuJoCo {
+  mjModel* m = nullptr;
+  mjData* d = nullptr;
+  explicit MuJoCo(const fs::path& file) {
+    char error[1000] = "";
+    m = mj_loadXML(file.c_str(), nullptr, error, sizeof error);
+    if (m) d = mj_makeData(m);
+    else ADD_FAILURE() << "MuJoCo refused " << file << ": " << error;
+  }
+  ~MuJoCo() {
+    if (d) mj_deleteData(d);
+    if (m) mj_deleteModel(m);
+  }
+};
+
+Eigen::Isometry3d pose(const mjtNum* pos, const mjtNum* mat) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(pos[0], pos[1], pos[2]);
+  X.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(mat);
+  return X;
+}
+
+double poseError(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return std::max((a.translation() - b.translation()).cwiseAbs().maxCoeff(),
+                  (a.linear() - b.linear()).cwiseAbs().maxCoeff());
+}
+
+/// MuJoCo's collision filter (engine_collision_driver.c) for two geoms: mask, weld, parent, exclude.
+bool mujocoMayCollide(const mjModel* m, int g1, int g2) {
+  const int b1 = m->geom_bodyid[g1], b2 = m->geom_bodyid[g2];
+  const int w1 = m->body_weldid[b1], w2 = m->body_weldid[b2];
+  if (!((m->geom_contype[g1] & m->geom_conaffinity[g2]) || (m->geom_contype[g2] & m->geom_conaffinity[g1]))) return false;
+  if (w1 == w2) return false;
+  const int p1 = m->body_weldid[m->body_parentid[w1]], p2 = m->body_weldid[m->body_parentid[w2]];
+  const bool filter_parent = !(m->opt.disableflags & mjDSBL_FILTERPARENT);
+  if (filter_parent && w1 != 0 && w2 != 0 && (w1 == p2 || w2 == p1)) return false;
+  for (int e = 0; e < m->nexclude; ++e) {
+    const int s = m->exclude_signature[e];
+    if (s == ((std::min(b1, b2) << 16) + std::max(b1, b2))) return false;
+  }
+  return true;
+}
+
+/// Every comparison of the file header, at the configurations `qs` (sca's q).
+void compareWithMuJoCo(const fs::path& file, std::uint32_t seed) {
+  SCOPED_TRACE(file.string());
+  const Model model = loadModel(file);
+  const detail::mjcf::Contents c = detail::mjcf::readMjcf(file);
+  MuJoCo mj(file);
+  ASSERT_TRUE(mj.m);
+  const mjModel* m = mj.m;
+
+  // Bodies and geoms in MuJoCo's order.
+  ASSERT_EQ(static_cast<int>(c.bodies.size()), m->nbody);
+  ASSERT_EQ(static_cast<int>(c.geoms.size()), m->ngeom);
+  for (int b = 1; b < m->nbody; ++b) {
+    const char* name = mj_id2name(m, mjOBJ_BODY, b);
+    if (name) EXPECT_EQ(c.bodies[b].name, name);
+    EXPECT_EQ(c.bodies[b].weld, m->body_weldid[b]) << c.bodies[b].name;
+  }
+
+  // Mass, centre of mass and inertia of every body (MuJoCo stores principal axes).
+  for (int b = 1; b < m->nbody; ++b) {
+    const Inertia& in = model.kinematics.links[c.bodies[b].link].inertia;
+    const std::string& name = c.bodies[b].name;
+    EXPECT_NEAR(in.mass, m->body_mass[b], kInertiaRelative * std::max(1.0, m->body_mass[b])) << name;
+    const Eigen::Vector3d ipos(m->body_ipos + 3 * b);
+    EXPECT_LE((in.p_L_com - ipos).cwiseAbs().maxCoeff(), kPoseTolerance) << name;
+    const mjtNum* iq = m->body_iquat + 4 * b;
+    const Eigen::Matrix3d R = Eigen::Quaterniond(iq[0], iq[1], iq[2], iq[3]).toRotationMatrix();
+    const Eigen::Matrix3d I = R * Eigen::Vector3d(m->body_inertia + 3 * b).asDiagonal() * R.transpose();
+    const double scale = std::max(I.cwiseAbs().maxCoeff(), 1e-300);
+    EXPECT_LE((in.I_com_L - I).cwiseAbs().maxCoeff() / scale, kInertiaRelative) << name << "\nsca\n"
+                                                                                  << in.I_com_L << "\nMuJoCo\n" << I;
+  }
+
+  // Joints: q order, qpos0 = ref, limits = range - ref.
+  ASSERT_EQ(static_cast<int>(c.joint_ref.size()), model.dof());
+  std::vector<int> qpos_of_dof(static_cast<std::size_t>(model.dof()));
+  for (int i = 0; i < model.dof(); ++i) {
+    const Joint& joint = model.kinematics.joints[model.kinematics.joint_of_dof[i]];
+    const int j = mj_name2id(m, mjOBJ_JOINT, joint.name.c_str());
+    ASSERT_GE(j, 0) << joint.name;
+    const int adr = m->jnt_qposadr[j];
+    qpos_of_dof[i] = adr;
+    EXPECT_NEAR(c.joint_ref[i], m->qpos0[adr], 1e-12) << joint.name;
+    EXPECT_EQ(joint.type == JointType::kRevolute, m->jnt_type[j] == mjJNT_HINGE) << joint.name;
+    if (m->jnt_limited[j]) {
+      EXPECT_NEAR(joint.lower, m->jnt_range[2 * j] - m->qpos0[adr], 1e-12) << joint.name;
+      EXPECT_NEAR(joint.upper, m->jnt_range[2 * j + 1] - m->qpos0[adr], 1e-12) << joint.name;
+    } else {
+      EXPECT_TRUE(std::isinf(joint.lower) && std::isinf(joint.upper)) << joint.name;
+    }
+  }
+
+  // Volumes: which geom each came from (source "mjcf:<file>:<line>" = the geom's place).
+  std::vector<int> geom_of_volume(model.volumes.size(), -1);
+  for (std::size_t v = 0; v < model.volumes.size(); ++v)
+    for (std::size_t g = 0; g < c.geoms.size(); ++g)
+      if (model.volumes[v].source == "mjcf:" + c.geoms[g].where) geom_of_volume[v] = static_cast<int>(g);
+
+  // Checked pairs = the pairs MuJoCo's filter lets collide (all volumes come from geoms here).
+  std::set<std::pair<int, int>> checked;
+  for (const auto& p : model.checked_pairs) checked.insert({p.a, p.b});
+  for (std::size_t a = 0; a < model.volumes.size(); ++a) {
+    for (std::size_t b = a + 1; b < model.volumes.size(); ++b) {
+      ASSERT_GE(geom_of_volume[a], 0);
+      ASSERT_GE(geom_of_volume[b], 0);
+      EXPECT_EQ(checked.count({static_cast<int>(a), static_cast<int>(b)}) == 1,
+                mujocoMayCollide(m, geom_of_volume[a], geom_of_volume[b]))
+          << model.volumes[a].name << " / " << model.volumes[b].name;
+    }
+  }
+
+  // Poses at seeded configurations (the first is the model pose q = 0) and at the keyframes.
+  std::mt19937 rng(seed);
+  std::vector<Eigen::VectorXd> qs = {Eigen::VectorXd::Zero(model.dof())};
+  for (int k = 0; k < kConfigurations; ++k) qs.push_back(test::randomConfiguration(model, rng));
+  std::vector<Eigen::Isometry3d> X_WL(model.kinematics.links.size());
+  double worst = 0.0;
+  for (std::size_t k = 0; k < qs.size(); ++k) {
+    mju_copy(mj.d->qpos, m->qpos0, m->nq);
+    for (int i = 0; i < model.dof(); ++i) mj.d->qpos[qpos_of_dof[i]] = qs[k][i] + c.joint_ref[i];
+    mj_kinematics(m, mj.d);
+    computeLinkPoses(model, qs[k], X_WL);
+    for (int b = 1; b < m->nbody; ++b) {
+      const double e = poseError(X_WL[c.bodies[b].link], pose(mj.d->xpos + 3 * b, mj.d->xmat + 9 * b));
+      worst = std::max(worst, e);
+      EXPECT_LE(e, kPoseTolerance) << "configuration " << k << ", body " << c.bodies[b].name;
+    }
+    for (int g = 0; g < m->ngeom; ++g) {
+      const detail::mjcf::Geom& geom = c.geoms[g];
+      const Eigen::Isometry3d X_WG = X_WL[c.bodies[geom.body].link] * geom.X_BG;
+      const Eigen::Isometry3d X_mj = pose(mj.d->geom_xpos + 3 * g, mj.d->geom_xmat + 9 * g);
+      EXPECT_LE(poseError(X_WG, X_mj), kPoseTolerance) << "configuration " << k << ", geom " << geom.name;
+      if (k == 0) {
+        EXPECT_EQ(static_cast<int>(geom.type), m->geom_type[g]) << geom.name;  // same enumeration order
+        EXPECT_LE((geom.size - Eigen::Vector3d(m->geom_size + 3 * g)).cwiseAbs().maxCoeff(), 1e-12) << geom.name;
+      }
+    }
+    // Volume points against MuJoCo's geom: centre (sphere), end points (capsule, cylinder),
+    // corners (box), along the major axis (ellipsoid).
+    for (std::size_t v = 0; v < model.volumes.size(); ++v) {
+      const CollisionVolume& vol = model.volumes[v];
+      const int g = geom_of_volume[v];
+      const Eigen::Isometry3d X_mj = pose(mj.d->geom_xpos + 3 * g, mj.d->geom_xmat + 9 * g);
+      const Eigen::Vector3d s(m->geom_size + 3 * g);
+      std::vector<Eigen::Vector3d> expected;
+      double radius = s[0];
+      switch (m->geom_type[g]) {
+        case mjGEOM_SPHERE: expected = {X_mj.translation()}; break;
+        case mjGEOM_CAPSULE:
+        case mjGEOM_CYLINDER: expected = {X_mj * Eigen::Vector3d(0, 0, -s[1]), X_mj * Eigen::Vector3d(0, 0, s[1])}; break;
+        case mjGEOM_BOX:
+          radius = 1e-3;
+          for (int i = 0; i < 8; ++i)
+            expected.push_back(X_mj * Eigen::Vector3d((i & 1) ? s[0] : -s[0], (i & 2) ? s[1] : -s[1], (i & 4) ? s[2] : -s[2]));
+          break;
+        case mjGEOM_ELLIPSOID: {
+          Eigen::Index major = 0;
+          const double a = s.maxCoeff(&major);
+          double b = 0.0;
+          for (Eigen::Index i = 0; i < 3; ++i)
+            if (i != major) b = std::max(b, s[i]);
+          radius = b;
+          expected = {X_mj * Eigen::Vector3d(-(a - b) * Eigen::Vector3d::Unit(major)), X_mj * Eigen::Vector3d((a - b) * Eigen::Vector3d::Unit(major))};
+          break;
+        }
+        default: FAIL() << "unexpected geom type " << m->geom_type[g];
+      }
+      EXPECT_NEAR(vol.radius, radius, 1e-12) << vol.name;
+      ASSERT_EQ(vol.p_L.size(), expected.size()) << vol.name;
+      for (std::size_t p = 0; p < expected.size(); ++p)
+        EXPECT_LE((X_WL[vol.link] * vol.p_L[p] - expected[p]).cwiseAbs().maxCoeff(), kPoseTolerance)
+            << "configuration " << k << ", volume " << vol.name << " point " << p;
+    }
+  }
+  RecordProperty("worst_body_pose_error", std::to_string(worst));
+
+  // Keyframes: same relative poses (the free root's keyframe pose is not sca's fixed base).
+  ASSERT_EQ(static_cast<int>(model.configurations.size()), m->nkey);
+  for (int key = 0; key < m->nkey; ++key) {
+    mju_copy(mj.d->qpos, m->key_qpos + key * m->nq, m->nq);
+    mj_kinematics(m, mj.d);
+    computeLinkPoses(model, model.configurations[key].q, X_WL);
+    const int root = 1;
+    const Eigen::Isometry3d mj_root = pose(mj.d->xpos + 3 * root, mj.d->xmat + 9 * root);
+    for (int b = 1; b < m->nbody; ++b) {
+      const Eigen::Isometry3d sca_rel = X_WL[c.bodies[root].link].inverse() * X_WL[c.bodies[b].link];
+      const Eigen::Isometry3d mj_rel = mj_root.inverse() * pose(mj.d->xpos + 3 * b, mj.d->xmat + 9 * b);
+      EXPECT_LE(poseError(sca_rel, mj_rel), kPoseTolerance) << "key " << model.configurations[key].name << ", body "
+                                                            << c.bodies[b].name;
+    }
+  }
+}
+
+TEST(MjcfAgainstMuJoCo, Humanoid) { compareWithMuJoCo(humanoid(), 1); }
+
+TEST(MjcfAgainstMuJoCo, BundledTorso) { compareWithMuJoCo(torso(), 2); }
+
+// Every euler sequence MuJoCo takes (moving and fixed axes, repeated axes), and radians.
+TEST(MjcfAgainstMuJoCo, EulerSequencesAndAngleUnits) {
+  const fs::path dir = test::scratchDir("mjcf_euler");
+  int n = 0;
+  for (const std::string seq : {"xyz", "XYZ", "zyx", "ZYX", "zxz", "XZX", "yXz"}) {
+    for (const bool radian : {false, true}) {
+      const double f = radian ? M_PI / 180.0 : 1.0;
+      auto a = [&](double deg) { return std::to_string(deg * f); };
+      const fs::path file = dir / ("euler_" + std::to_string(n++) + ".xml");
+      write(file, "<mujoco model=\"euler\"><compiler angle=\"" + std::string(radian ? "radian" : "degree") +
+                      "\" eulerseq=\"" + seq + "\" autolimits=\"true\"/><worldbody>"
+                      "<body name=\"a\" pos=\"0.1 0.2 0.3\" euler=\"" + a(30) + " " + a(-50) + " " + a(70) + "\">"
+                      "<joint name=\"ja\" axis=\"1 2 3\" pos=\"0.05 0 0.1\" range=\"" + a(-40) + " " + a(60) + "\" ref=\"" + a(10) + "\"/>"
+                      "<geom name=\"ga\" type=\"capsule\" size=\"0.05 0.1\" euler=\"" + a(10) + " " + a(20) + " " + a(-30) + "\"/>"
+                      "<body name=\"b\" pos=\"0 0 0.4\" axisangle=\"1 1 0 " + a(45) + "\">"
+                      "<joint name=\"jb\" axis=\"0 1 0\"/><joint name=\"jc\" type=\"slide\" axis=\"1 0 1\" range=\"-0.1 0.2\"/>"
+                      "<geom name=\"gb\" type=\"box\" size=\"0.05 0.06 0.07\" pos=\"0 0 0.1\" euler=\"" + a(-80) + " " + a(5) + " " + a(15) + "\"/>"
+                      "</body></body></worldbody></mujoco>");
+      compareWithMuJoCo(file, static_cast<std::uint32_t>(n));
+    }
+  }
+}
+
+// inertiafromgeom="true" over an <inertial>, geoms with mass and density, every solid type.
+TEST(MjcfAgainstMuJoCo, InertiaFromGeoms) {
+  const fs::path file = test::scratchDir("mjcf_inertia") / "inertia.xml";
+  write(file, R"(<mujoco model="inertia"><compiler inertiafromgeom="true" autolimits="true"/>
+  <worldbody><body name="a">
+    <joint name="j" axis="0 1 0"/>
+    <inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
+    <geom name="s" type="sphere" size="0.05" pos="0.1 0 0" density="500"/>
+    <geom name="c" type="capsule" fromto="0 0 0 0.2 0.1 0.3" size="0.03" mass="0.7"/>
+    <geom name="y" type="cylinder" size="0.04 0.1" pos="0 0.2 0" quat="0.7 0.7 0 0"/>
+    <geom name="b" type="box" size="0.05 0.02 0.08" pos="-0.1 0 0" euler="10 20 30"/>
+    <geom name="e" type="ellipsoid" size="0.05 0.03 0.08" pos="0 -0.1 0.1" xyaxes="0 1 0 0 0 1"/>
+    <geom name="v" type="sphere" size="0.02" group="4" contype="0" conaffinity="0"/>
+  </body></worldbody></mujoco>)");
+  compareWithMuJoCo(file, 7);
+}
+
+#else
+
+TEST(MjcfAgainstMuJoCo, SkippedWithoutLibmujoco) {
+  GTEST_SKIP() << "libmujoco (Debian: libmujoco-dev) not found at configure time; the MJCF reader is not "
+                  "checked against MuJoCo in this build";
+}
+
+#endif
+
+}  // namespace
+}  // namespace sca

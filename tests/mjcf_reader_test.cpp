@@ -1,0 +1,221 @@
+// The MJCF reader on its own (tests/mjcf_mujoco_test.cpp compares it with MuJoCo): the bundled
+// MJCF models load with the expected counts, notes and ignored items; sidecars (SSV, SRDF) and the
+// collision-group choices work; every kind of bad input is a ModelError naming file and line.
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "sca/errors.hpp"
+#include "sca/model_io.hpp"
+#include "support/test_support.hpp"
+
+namespace sca {
+namespace {
+
+namespace fs = std::filesystem;
+
+void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+bool contains(const std::vector<std::string>& list, const std::string& part) {
+  for (const auto& s : list)
+    if (s.find(part) != std::string::npos) return true;
+  return false;
+}
+
+/// The ModelError message of loading `file` (fails the test if it loads).
+std::string loadError(const fs::path& file) {
+  try {
+    loadModel(file);
+  } catch (const ModelError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << file << " loaded without error";
+  return "";
+}
+
+TEST(MjcfReader, HumanoidCounts) {
+  const Model m = loadModel(test::modelsDir() / "mujoco_humanoid");
+  EXPECT_EQ(m.name, "Humanoid");
+  EXPECT_EQ(m.dof(), 21);  // 21 hinges; the free root joint is a fixed base
+  EXPECT_EQ(m.volumes.size(), 19u);  // 16 capsules + 3 spheres; the floor plane is no volume
+  EXPECT_NEAR(m.totalMass(), 40.8436, 1e-3);  // MuJoCo 2.2.2: 40.844 kg from geoms at density 1000
+  EXPECT_EQ(m.configurations.size(), 4u);     // the keyframes
+  EXPECT_TRUE(contains(m.notes, "free joint 'root' of body 'torso' is taken as a fixed base"));
+  EXPECT_TRUE(contains(m.notes, "geom 'floor' (plane) is unbounded"));
+  EXPECT_TRUE(contains(m.ignored, "<tendon>"));
+  EXPECT_TRUE(contains(m.ignored, "<actuator>"));
+  EXPECT_TRUE(contains(m.ignored, "<geom friction>"));
+  EXPECT_TRUE(contains(m.ignored, "<joint stiffness>"));
+  EXPECT_FALSE(contains(m.ignored, "<geom size>"));
+  int contact_exclude = 0, parent_child = 0;
+  for (const auto& e : m.excluded_pairs) {
+    contact_exclude += e.reason == "MJCF: contact exclude";
+    parent_child += e.reason == "MJCF: parent and child";
+  }
+  EXPECT_EQ(contact_exclude, 2);  // waist_lower / thigh_right, waist_lower / thigh_left
+  EXPECT_GT(parent_child, 0);
+}
+
+TEST(MjcfReader, TorsoCountsAndChains) {
+  const Model m = loadModel(test::modelsDir() / "mjcf_torso" / "mjcf_torso.xml");
+  EXPECT_EQ(m.dof(), 9);
+  EXPECT_EQ(m.volumes.size(), 12u);  // every geom but the floor and the visual-only visor
+  EXPECT_FALSE(m.findVolume("visor"));
+  // The torso's two joints make a chain: world, base, torso/lift, torso/torso_yaw, torso, ...
+  ASSERT_TRUE(m.findLink("torso/lift"));
+  ASSERT_TRUE(m.findLink("torso/torso_yaw"));
+  EXPECT_EQ(m.kinematics.links[*m.findLink("torso/lift")].inertia.mass, 0.0);
+  ASSERT_TRUE(m.findJoint("torso/anchor"));  // the hinge's pos is undone by a fixed joint
+  // Limits are range - ref: the slide's range [0, 0.3] with ref 0.1, the elbow's [-5, 140] deg with ref 20.
+  const Joint& lift = m.kinematics.joints[*m.findJoint("lift")];
+  EXPECT_EQ(lift.type, JointType::kPrismatic);
+  EXPECT_NEAR(lift.lower, -0.1, 1e-15);
+  EXPECT_NEAR(lift.upper, 0.2, 1e-15);
+  const Joint& elbow = m.kinematics.joints[*m.findJoint("elbow_left")];
+  EXPECT_NEAR(elbow.lower, -25.0 * M_PI / 180.0, 1e-12);
+  EXPECT_NEAR(elbow.upper, 120.0 * M_PI / 180.0, 1e-12);
+  const NamedConfiguration* reach = m.findConfiguration("reach");
+  ASSERT_NE(reach, nullptr);
+  EXPECT_NEAR(reach->q[0], 0.2 - 0.1, 1e-15);  // qpos - ref
+}
+
+TEST(MjcfReader, SidecarsAndCollisionGroups) {
+  const fs::path dir = test::scratchDir("mjcf_sidecars") / "robot";
+  fs::create_directories(dir);
+  const std::string mjcf = R"(<mujoco model="robot"><compiler autolimits="true"/>
+  <default><default class="collision"><geom group="3"/></default><default class="visual"><geom contype="0" conaffinity="0" group="2" density="0"/></default></default>
+  <worldbody><body name="a"><joint name="ja" axis="0 0 1"/>
+      <geom name="a_col" class="collision" contype="0" conaffinity="0" type="sphere" size="0.05"/>
+      <geom name="a_vis" class="visual" type="sphere" size="0.06"/>
+      <body name="b" pos="0 0 0.3"><joint name="jb" axis="0 1 0" range="-1 1"/>
+        <geom name="b_col" class="collision" contype="0" conaffinity="0" type="capsule" size="0.04 0.1"/>
+        <geom name="b_vis" class="visual" type="sphere" size="0.06"/>
+        <body name="c" pos="0 0 0.3"><joint name="jc" axis="0 1 0"/>
+          <geom name="c_col" class="collision" contype="0" conaffinity="0" type="box" size="0.03 0.03 0.03"/>
+          <geom name="c_vis" class="visual" type="mesh" mesh="absent"/>
+  </body></body></body></worldbody>
+  <asset><mesh name="absent" file="absent.stl"/></asset></mujoco>)";
+  write(dir / "robot.xml", mjcf);
+  {
+    // No geom can touch by contype/conaffinity: group 3 is taken; the visual mesh is never read.
+    const Model m = loadModel(dir);
+    EXPECT_EQ(m.sources.mjcf, fs::weakly_canonical(dir) / "robot.xml");
+    EXPECT_EQ(m.volumes.size(), 3u);
+    EXPECT_TRUE(contains(m.notes, "geom group 3"));
+    EXPECT_EQ(m.checked_pairs.size(), 1u);  // a-c; a-b and b-c are parent and child
+  }
+  {
+    // Groups named explicitly: the visual geoms, whose mesh file is absent -> a clear error.
+    LoadOptions visual;
+    visual.mjcf_collision_groups = std::vector<int>{2};
+    try {
+      loadModel(dir, visual);
+      ADD_FAILURE() << "the absent mesh was not reported";
+    } catch (const ModelError& e) {
+      EXPECT_NE(std::string(e.what()).find("robot.xml:12: geom 'c_vis': mesh 'absent': file"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("absent.stl' not found"), std::string::npos) << e.what();
+    }
+  }
+  {
+    // The SSV file's collision_groups and ignore list, the SRDF's disable_collisions.
+    write(dir / "robot.ssv.yaml", "collision_groups: [2]\nignore_urdf_collision: [c]\n");
+    write(dir / "robot.srdf", R"(<robot name="robot"><disable_collisions link1="a" link2="c" reason="Never"/>
+      <group_state name="bent" group="all"><joint name="jb" value="0.5"/></group_state></robot>)");
+    const Model m = loadModel(dir);
+    EXPECT_EQ(m.volumes.size(), 2u);  // a_vis, b_vis
+    EXPECT_TRUE(m.findVolume("a_vis") && m.findVolume("b_vis"));
+    ASSERT_NE(m.findConfiguration("bent"), nullptr);
+    EXPECT_EQ(m.findConfiguration("bent")->q[1], 0.5);
+    // The command line beats the SSV file: group 3 again, and the SRDF excludes a-c.
+    LoadOptions collision;
+    collision.mjcf_collision_groups = std::vector<int>{3};
+    const Model g3 = loadModel(dir, collision);
+    EXPECT_EQ(g3.volumes.size(), 2u);  // a_col, b_col (c is ignored by the SSV file)
+    EXPECT_TRUE(g3.checked_pairs.empty());
+  }
+}
+
+// Each kind of bad input: a ModelError whose message names the file and line and the problem.
+struct BadCase {
+  const char* name;
+  std::string body;       // inside <worldbody>
+  std::string expected;   // part of the message after "<file>:<line>: "
+  int line;
+};
+
+const std::string kHead = "<mujoco model=\"bad\">\n<compiler autolimits=\"true\"/>\n<worldbody>\n";
+const std::string kTail = "\n</worldbody>\n</mujoco>\n";
+
+TEST(MjcfReader, BadInput) {
+  const fs::path dir = test::scratchDir("mjcf_bad");
+  const std::vector<BadCase> cases = {
+      {"unknown_class", "<body name=\"a\"><geom class=\"nope\" size=\"0.1\"/></body>", "unknown default class 'nope'", 4},
+      {"unknown_childclass", "<body name=\"a\" childclass=\"nope\"><geom size=\"0.1\"/></body>", "unknown default class 'nope'", 4},
+      {"nan", "<body name=\"a\" pos=\"0 nan 0\"><geom size=\"0.1\"/></body>", "pos: 'nan' is not finite", 4},
+      {"not_a_number", "<body name=\"a\"><geom size=\"0.1x\"/></body>", "'0.1x' is not a number", 4},
+      {"zero_axis", "<body name=\"a\">\n<joint name=\"j\" axis=\"0 0 0\"/><geom size=\"0.1\"/></body>", "joint 'j': zero axis", 5},
+      {"ball", "<body name=\"a\">\n<joint name=\"shoulder\" type=\"ball\"/><geom size=\"0.1\"/></body>",
+       "joint 'shoulder' of body 'a': ball joints are not supported", 5},
+      {"missing_mesh", "<geom name=\"w\" size=\"0.1\"/><body name=\"a\"><joint/><inertial pos=\"0 0 0\" mass=\"1\" diaginertia=\"1 1 1\"/>\n<geom name=\"g\" type=\"mesh\" mesh=\"m\"/></body>", "geom 'g': mesh 'm': file", 5},
+      {"unknown_mesh", "<body name=\"a\"><geom name=\"g\" type=\"mesh\" mesh=\"other\"/></body>", "geom 'g': unknown mesh 'other'", 4},
+      {"free_not_root", "<body name=\"a\"><joint/><geom size=\"0.1\"/><body name=\"b\">\n<freejoint name=\"f\"/><geom size=\"0.1\"/></body></body>",
+       "joint 'f': a free joint is allowed only in a top-level body", 5},
+      {"negative_radius", "<body name=\"a\"><geom name=\"g\" size=\"-0.1\"/></body>", "geom 'g': sphere needs size[0] > 0", 4},
+      {"fromto_sphere", "<body name=\"a\"><geom name=\"g\" size=\"0.1\" fromto=\"0 0 0 1 0 0\"/></body>", "fromto needs a capsule", 4},
+      {"bad_inertia", "<body name=\"a\"><inertial pos=\"0 0 0\" mass=\"1\" diaginertia=\"1 1 3\"/><geom size=\"0.1\"/></body>",
+       "inertia is not physically valid", 4},
+      {"two_orientations", "<body name=\"a\" quat=\"1 0 0 0\" euler=\"0 0 1\"><geom size=\"0.1\"/></body>", "both quat and euler", 4},
+      {"range_no_autolimits", "<body name=\"a\"><joint name=\"j\" range=\"0 1\"/><geom size=\"0.1\"/></body>", "", 4},
+  };
+  for (const BadCase& c : cases) {
+    SCOPED_TRACE(c.name);
+    const fs::path file = dir / (std::string(c.name) + ".xml");
+    std::string text = kHead + c.body + kTail;
+    if (std::string(c.name) == "missing_mesh" || std::string(c.name) == "unknown_mesh")
+      text = "<mujoco model=\"bad\">\n<asset><mesh name=\"m\" file=\"nowhere.stl\"/></asset>\n<worldbody>\n" + c.body + kTail;
+    if (std::string(c.name) == "range_no_autolimits") {
+      text = "<mujoco model=\"bad\">\n<compiler autolimits=\"false\"/>\n<worldbody>\n" + c.body + kTail;
+    }
+    write(file, text);
+    const std::string message = loadError(file);
+    const std::string at = file.string() + ":" + std::to_string(c.line) + ": ";
+    EXPECT_EQ(message.rfind(at, 0), 0u) << message;
+    EXPECT_NE(message.find(c.expected), std::string::npos) << message;
+  }
+}
+
+TEST(MjcfReader, MalformedXmlNamesTheLine) {
+  const fs::path file = test::scratchDir("mjcf_malformed") / "m.xml";
+  write(file, "<mujoco>\n<worldbody>\n<body name=\"a\">\n</worldbody>\n</mujoco>\n");
+  const std::string message = loadError(file);
+  EXPECT_EQ(message.rfind(file.string() + ":", 0), 0u) << message;
+  EXPECT_NE(message.find("malformed XML"), std::string::npos) << message;
+}
+
+TEST(MjcfReader, IncludesRelativeAndCyclic) {
+  const fs::path dir = test::scratchDir("mjcf_include");
+  write(dir / "main.xml", "<mujoco model=\"inc\">\n<include file=\"parts.xml\"/>\n<worldbody><body name=\"a\"><joint/>"
+                          "<include file=\"geoms.xml\"/></body></worldbody></mujoco>");
+  write(dir / "parts.xml", "<mujoco><default><geom type=\"capsule\" size=\"0.05 0.2\"/></default></mujoco>");
+  write(dir / "geoms.xml", "<mujoco><geom name=\"g\"/></mujoco>");
+  const Model m = loadModel(dir / "main.xml");
+  ASSERT_EQ(m.volumes.size(), 0u);  // one body: no geom of another body to touch -> no volume...
+  // ... until a second body exists; the included default makes g a capsule of half-length 0.2.
+  write(dir / "geoms.xml", "<mujoco><geom name=\"g\"/><body name=\"b\" pos=\"1 0 0\"><joint/><geom name=\"h\"/></body></mujoco>");
+  const Model m2 = loadModel(dir / "main.xml");
+  ASSERT_EQ(m2.volumes.size(), 2u);
+  EXPECT_NEAR((m2.volumes[0].p_L[1] - m2.volumes[0].p_L[0]).norm(), 0.4, 1e-15);
+
+  write(dir / "geoms.xml", "<mujoco>\n<include file=\"main.xml\"/></mujoco>");
+  const std::string message = loadError(dir / "main.xml");
+  EXPECT_EQ(message.rfind((dir / "geoms.xml").string() + ":2: ", 0), 0u) << message;
+  EXPECT_NE(message.find("cyclic <include>: main.xml -> geoms.xml -> main.xml"), std::string::npos) << message;
+
+  write(dir / "geoms.xml", "<mujoco>\n<include file=\"absent.xml\"/></mujoco>");
+  const std::string missing = loadError(dir / "main.xml");
+  EXPECT_NE(missing.find("geoms.xml:2: <include>: cannot open the MJCF file"), std::string::npos) << missing;
+}
+
+}  // namespace
+}  // namespace sca
