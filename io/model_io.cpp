@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "sca/errors.hpp"
+#include "sca/exclusions.hpp"
 #include "io/loaders.hpp"
 #include "io/mjcf.hpp"
 
@@ -70,13 +71,18 @@ void readMjcfModel(Model& model, const LoadOptions& options) {
 
 }  // namespace
 
-Model loadModel(const std::filesystem::path& model_path) { return loadModel(model_path, LoadOptions{}); }
-
 Model loadModel(const std::filesystem::path& model_path, const LoadOptions& options) {
   Model model;
   model.sources = locate(model_path);
+  if (!options.srdf.empty()) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(options.srdf, ec))
+      throw ModelError(options.srdf.string() + ": no such SRDF file");
+    model.sources.srdf = options.srdf;
+  }
   if (!model.sources.mjcf.empty()) {
-    readMjcfModel(model, options);
+    readMjcfModel(model, options);  // MuJoCo's contact filters exclude pairs; the SRDF adds to them
+    if (!model.sources.srdf.empty()) detail::readSrdf(model.sources.srdf, model);
   } else {
     detail::UrdfContents urdf = detail::readUrdf(model.sources.urdf);
     model.name = urdf.robot_name;
@@ -85,8 +91,13 @@ Model loadModel(const std::filesystem::path& model_path, const LoadOptions& opti
     if (!model.sources.ssv.empty()) covered = detail::readSsv(model.sources.ssv, model);
     // Volumes from URDF geometry go after the SSV ones, link by link.
     detail::addUrdfVolumes(model.sources.urdf, urdf.collisions, covered, model);
+    if (!model.sources.srdf.empty()) {
+      detail::readSrdf(model.sources.srdf, model);
+    } else {
+      // No SRDF: adjacent links are not checked (README.md, "Pairs that are not checked").
+      for (const auto& [a, b] : adjacentLinkPairs(model)) excludeLinkPair(model, a, b, "Adjacent");
+    }
   }
-  if (!model.sources.srdf.empty()) detail::readSrdf(model.sources.srdf, model);
   std::string origin = (model.sources.mjcf.empty() ? model.sources.urdf : model.sources.mjcf).string();
   if (!model.sources.ssv.empty()) origin += " + " + model.sources.ssv.filename().string();
   if (!model.sources.srdf.empty()) origin += " + " + model.sources.srdf.filename().string();

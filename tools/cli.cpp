@@ -81,11 +81,13 @@ void printHelp(const Command& command, std::ostream& out) {
 }
 
 std::vector<OptionSpec> modelOptions() {
-  return {{"collision-groups", "G1,G2,...", "MJCF: the geom groups that are collision geometry (README.md, MJCF)"}};
+  return {{"srdf", "FILE", "read this SRDF instead of <model>.srdf beside the URDF (e.g. from sca exclusions)"},
+          {"collision-groups", "G1,G2,...", "MJCF: the geom groups that are collision geometry (README.md, MJCF models)"}};
 }
 
 Model loadModelArg(const ParsedArgs& args) {
   LoadOptions options;
+  if (const auto srdf = args.value("srdf")) options.srdf = *srdf;
   if (const auto groups = args.value("collision-groups")) {
     std::vector<int> list;
     std::stringstream ss(*groups);
@@ -102,14 +104,12 @@ Model loadModelArg(const ParsedArgs& args) {
     }
     options.mjcf_collision_groups = list;
   }
-  return loadModel(args.positional[0], options);
+  return loadModel(args.positional.at(0), options);
 }
 
 std::vector<OptionSpec> configurationOptions() {
-  auto o = modelOptions();
-  o.push_back({"config", "NAME", "a named configuration of the SRDF (e.g. home, arms_crossed)"});
-  o.push_back({"q", "V1,V2,...", "joint positions in the model's q order (sca info --json: joints)"});
-  return o;
+  return {{"config", "NAME", "a named configuration of the SRDF (e.g. home, arms_crossed)"},
+          {"q", "V1,V2,...", "joint positions in the model's q order (sca info --json: joints)"}};
 }
 
 Eigen::VectorXd parseVector(const std::string& text, std::int32_t expected_size, const std::string& what) {

@@ -58,17 +58,18 @@ const std::vector<Command>& commands();
 ParsedArgs parseArgs(const Command& command, const std::vector<std::string>& argv);
 void printHelp(const Command& command, std::ostream& out);
 
-/// Options of every command that reads a model (--collision-groups for MJCF files).
-std::vector<OptionSpec> modelOptions();
-/// Load the model named by the first positional argument with the modelOptions() given.
-Model loadModelArg(const ParsedArgs& args);
-/// Options shared by commands that take a configuration (modelOptions() included).
+/// Options shared by commands that take a configuration.
 std::vector<OptionSpec> configurationOptions();
 /// The q selected by --config NAME or --q v1,v2,... (default: all zeros).
 /// Throws UsageError for an unknown configuration or a q of the wrong length / non-number.
 Eigen::VectorXd selectConfiguration(const Model& model, const ParsedArgs& args);
 /// Parse "v1,v2,..." into a vector of the expected size (UsageError naming `what` otherwise).
 Eigen::VectorXd parseVector(const std::string& text, std::int32_t expected_size, const std::string& what);
+
+/// Options shared by every command that reads a model (--srdf FILE, --collision-groups for MJCF).
+std::vector<OptionSpec> modelOptions();
+/// The model named by the first positional argument, read with the model options.
+Model loadModelArg(const ParsedArgs& args);
 
 /// Minimal streaming JSON writer: commas and quoting handled; non-finite numbers become null.
 class JsonWriter {

@@ -60,6 +60,7 @@ int runDistance(const ParsedArgs& args, std::ostream& out) {
 
 std::vector<OptionSpec> distanceOptions() {
   auto o = configurationOptions();
+  for (auto& m : modelOptions()) o.push_back(m);
   o.push_back({"backend", "NAME", "distance backend (default reference; see below)"});
   o.push_back({"all", "", "every checked pair instead of the n_p closest"});
   o.push_back({"json", "", "machine-readable output"});

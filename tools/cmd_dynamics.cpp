@@ -54,6 +54,7 @@ int runDynamics(const ParsedArgs& args, std::ostream& out) {
 
 std::vector<OptionSpec> dynamicsOptions() {
   auto o = configurationOptions();
+  for (auto& m : modelOptions()) o.push_back(m);
   o.push_back({"backend", "NAME", "dynamics backend: reference (default), simbody"});
   o.push_back({"json", "", "machine-readable output"});
   return o;

@@ -38,6 +38,7 @@ int runPose(const ParsedArgs& args, std::ostream& out) {
 
 std::vector<OptionSpec> poseOptions() {
   auto o = configurationOptions();
+  for (auto& m : modelOptions()) o.push_back(m);
   o.push_back({"json", "", "machine-readable output"});
   return o;
 }

@@ -12,23 +12,25 @@
 
 namespace sca {
 
-/// Load a model from a directory holding <name>.urdf and optionally <name>.srdf and
-/// <name>.ssv.yaml, or from a path to a .urdf file whose siblings are found the same way
-/// (<stem>.srdf, <stem>.ssv.yaml). Links without an SSV entry get volumes from their URDF
-/// collision geometry (README.md, "Model format").
-/// @throws ModelError naming the file, the element or line, and the problem.
-Model loadModel(const std::filesystem::path& model_path);
-
 /// Choices a command line can make about how a model file is read.
 struct LoadOptions {
+  /// The SRDF to read instead of the one beside the URDF (empty: <stem>.srdf if it exists).
+  std::filesystem::path srdf;
   /// MJCF: the geom groups that are collision geometry, overriding the SSV file's
-  /// `collision_groups` and the contype/conaffinity selection (README.md, "MJCF").
+  /// `collision_groups` and the contype/conaffinity selection (README.md, "MJCF models").
   std::optional<std::vector<int>> mjcf_collision_groups;
 };
 
-/// As above; a directory may hold <name>.xml (MJCF) instead of <name>.urdf, and a path may name
-/// a .xml file. The SRDF and SSV sidecars are found the same way for both formats.
-Model loadModel(const std::filesystem::path& model_path, const LoadOptions& options);
+/// Load a model from a directory holding <name>.urdf (or <name>.xml, MJCF) and optionally
+/// <name>.srdf and <name>.ssv.yaml, or from a path to a .urdf or .xml file whose siblings are
+/// found the same way (<stem>.srdf, <stem>.ssv.yaml). Links without an SSV entry get volumes from their URDF
+/// collision geometry (README.md, "Model format").
+/// Excluded pairs: with an SRDF, exactly its disable_collisions (plus volumes on the same link);
+/// without one, the pairs of adjacent links (adjacentLinkPairs in exclusions.hpp, reason
+/// "Adjacent"), as MuJoCo excludes parent and child bodies. MJCF: MuJoCo's own contact filters
+/// (README.md, "MJCF models"), plus the SRDF's disable_collisions where there is one.
+/// @throws ModelError naming the file, the element or line, and the problem.
+Model loadModel(const std::filesystem::path& model_path, const LoadOptions& options = {});
 
 /// Validate a hand-built model and fill its derived fields: checks the tree invariants of
 /// Kinematics, finite numbers, unit axes, positive radii; computes checked_pairs from
