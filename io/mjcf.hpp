@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -40,7 +41,10 @@ class Ignored {
  public:
   void add(const std::string& what, const std::string& where);
   /// Unknown attributes of a known element (`known` lists the ones sca reads).
-  void unknownAttributes(const Node& element, std::initializer_list<std::string_view> known);
+  void unknownAttributes(const Node& element, std::span<const std::string_view> known);
+  void unknownAttributes(const Node& element, std::initializer_list<std::string_view> known) {
+    unknownAttributes(element, std::span<const std::string_view>(known.begin(), known.size()));
+  }
   std::vector<std::string> list() const;  ///< "humanoid.xml:40: <geom friction> (18 times)"
 
  private:
@@ -49,7 +53,7 @@ class Ignored {
 };
 
 /// The attributes sca reads on each element type that default classes may set.
-std::initializer_list<std::string_view> knownAttributes(std::string_view tag);
+std::span<const std::string_view> knownAttributes(std::string_view tag);
 
 /// Read the main file and its includes (paths relative to the main file's directory, as MuJoCo
 /// resolves them). Throws on a missing file, malformed XML, a cyclic include, no <mujoco> root.

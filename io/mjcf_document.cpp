@@ -2,6 +2,7 @@
 // into one tree, <default> classes resolved as MuJoCo does (a class inherits every attribute of
 // the class it is nested in; an element takes its own value, else its class's; `size` is read
 // number by number, so `size=".06"` over a class's "0 0.2 0" gives "0.06 0.2 0").
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -27,12 +28,9 @@ void Ignored::add(const std::string& what, const std::string& where) {
   ++it->second.second;
 }
 
-void Ignored::unknownAttributes(const Node& element, std::initializer_list<std::string_view> known) {
-  for (const auto& [key, value] : element.attributes) {
-    bool is_known = false;
-    for (const auto k : known) is_known = is_known || k == key;
-    if (!is_known) add("<" + element.tag + " " + key + ">", element.where);
-  }
+void Ignored::unknownAttributes(const Node& element, std::span<const std::string_view> known) {
+  for (const auto& [key, value] : element.attributes)
+    if (std::find(known.begin(), known.end(), key) == known.end()) add("<" + element.tag + " " + key + ">", element.where);
 }
 
 std::vector<std::string> Ignored::list() const {
@@ -44,14 +42,16 @@ std::vector<std::string> Ignored::list() const {
   return out;
 }
 
-std::initializer_list<std::string_view> knownAttributes(std::string_view tag) {
-  static constexpr std::initializer_list<std::string_view> kNone = {};
-  if (tag == "joint") return {"name", "class", "type", "pos", "axis", "range", "ref", "limited"};
-  if (tag == "geom")
-    return {"name", "class", "type", "size", "fromto", "pos", "quat", "euler", "axisangle", "xyaxes", "zaxis",
-            "contype", "conaffinity", "group", "density", "mass", "mesh", "shellinertia"};
-  if (tag == "mesh") return {"name", "class", "file", "scale"};
-  return kNone;
+std::span<const std::string_view> knownAttributes(std::string_view tag) {
+  static constexpr std::string_view kJoint[] = {"name", "class", "type", "pos", "axis", "range", "ref", "limited"};
+  static constexpr std::string_view kGeom[] = {"name", "class", "type", "size", "fromto", "pos", "quat", "euler",
+                                               "axisangle", "xyaxes", "zaxis", "contype", "conaffinity", "group",
+                                               "density", "mass", "mesh", "shellinertia"};
+  static constexpr std::string_view kMesh[] = {"name", "class", "file", "scale"};
+  if (tag == "joint") return kJoint;
+  if (tag == "geom") return kGeom;
+  if (tag == "mesh") return kMesh;
+  return {};
 }
 
 namespace {

@@ -15,13 +15,13 @@
   <worldbody>
     <light name="top" pos="0 0 3"/>
     <geom name="floor" type="plane" size="2 2 0.1" rgba=".8 .8 .8 1"/>
-    <geom name="pedestal" type="cylinder" size="0.12 0.3" pos="0 0 0.3"/>
+    <geom name="pedestal" type="cylinder" size="0.12 0.25" pos="0 0 0.25"/>
     <body name="base" pos="0 0 0.6" childclass="robot">
       <geom name="base_box" type="box" size="0.15 0.12 0.05"/>
       <body name="torso" pos="0 0 0.05">
         <joint name="lift" type="slide" axis="0 0 1" range="0 0.3" ref="0.1"/>
         <joint name="torso_yaw" axis="0 0 1" pos="0 0.02 0.1" range="-90 90"/>
-        <geom name="torso" fromto="0 0 0.08 0 0 0.42" size="0.1"/>
+        <geom name="torso" fromto="0 0 0.15 0 0 0.42" size="0.1"/>
         <geom name="chest" type="ellipsoid" size="0.16 0.11 0.08" pos="0 0 0.4" euler="10 5 0"/>
         <body name="head" pos="0 0 0.58" euler="20 -10 5">
           <joint name="neck_pitch" axis="0 1 0" range="-30 30" ref="5"/>

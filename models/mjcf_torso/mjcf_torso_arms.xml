@@ -13,7 +13,7 @@
       </body>
     </body>
   </body>
-  <body name="upper_arm_right" pos="0 -0.2 0.38" zaxis="0 -0.3 1" childclass="arm">
+  <body name="upper_arm_right" pos="0 -0.2 0.38" zaxis="0 0.3 1" childclass="arm">
     <joint name="shoulder_pitch_right" class="shoulder" axis="0 1 0" pos="0 0 0.02"/>
     <joint name="shoulder_roll_right" class="shoulder" axis="-1 0 0.2" pos="0 -0.01 0"/>
     <geom name="upper_arm_right" type="cylinder" fromto="0 0 0 0 0 -0.28" size="0.045"/>
