@@ -493,7 +493,7 @@ class Reader {
       const Eigen::Vector3d from(n[0], n[1], n[2]), to(n[3], n[4], n[5]);
       g.X_BG = Eigen::Isometry3d::Identity();  // fromto overrides pos and the orientation
       g.X_BG.translation() = 0.5 * (from + to);
-      g.X_BG.linear() = zToVector(to - from).toRotationMatrix();
+      g.X_BG.linear() = zToVector(from - to).toRotationMatrix();  // MuJoCo's z runs from `to` to `from`
       const double half = 0.5 * (to - from).norm();
       if (g.type == GeomType::kCapsule || g.type == GeomType::kCylinder) {
         size[1] = half;

@@ -4,10 +4,14 @@
 // type, size and world placement, every volume's generating points against the geom it came from,
 // joint limits, keyframes, and the checked pairs against MuJoCo's own contact filter.
 #include <cmath>
+#include <algorithm>
+#include <cstdio>
 #include <fstream>
+#include <map>
 #include <random>
 #include <set>
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include "io/mjcf.hpp"
@@ -29,6 +33,14 @@ namespace fs = std::filesystem;
 constexpr double kPoseTolerance = 1e-9;      // [m] and rotation-matrix entries
 constexpr double kInertiaRelative = 1e-9;    // relative to the body's largest inertia entry
 constexpr int kConfigurations = 50;
+// MuJoCo stores principal moments and axes. Where it has to diagonalize a matrix (fullinertia with
+// large off-diagonal terms; several rotated geoms in one body) its axes come from Jacobi rotations
+// stopped at a tolerance: its principal moments agree with sca's to 1.5e-13 (checked below at
+// 1e-9), but its R diag(I) R^T differs from the exact sum by up to 1.5e-9 (hand_right) and
+// 2.9e-7 (all geoms of InertiaFromGeoms) relative. sca keeps the exact matrix; these bodies get
+// the looser full-matrix tolerance.
+const std::map<std::string, double> kMuJoCoEigenTolerance = {{"mjcf_torso.xml:hand_right", 1e-8},
+                                                             {"inertia_6.xml:a", 1e-6}};
 
 fs::path humanoid() { return test::modelsDir() / "mujoco_humanoid" / "mujoco_humanoid.xml"; }
 fs::path torso() { return test::modelsDir() / "mjcf_torso" / "mjcf_torso.xml"; }
@@ -75,7 +87,7 @@ bool mujocoMayCollide(const mjModel* m, int g1, int g2) {
   if (filter_parent && w1 != 0 && w2 != 0 && (w1 == p2 || w2 == p1)) return false;
   for (int e = 0; e < m->nexclude; ++e) {
     const int s = m->exclude_signature[e];
-    if (s == ((std::min(b1, b2) << 16) + std::max(b1, b2))) return false;
+    if (s == ((std::min(b1, b2) + 1) << 16) + std::max(b1, b2) + 1) return false;  // MuJoCo 2.2.2's signature
   }
   return true;
 }
@@ -109,8 +121,13 @@ void compareWithMuJoCo(const fs::path& file, std::uint32_t seed) {
     const Eigen::Matrix3d R = Eigen::Quaterniond(iq[0], iq[1], iq[2], iq[3]).toRotationMatrix();
     const Eigen::Matrix3d I = R * Eigen::Vector3d(m->body_inertia + 3 * b).asDiagonal() * R.transpose();
     const double scale = std::max(I.cwiseAbs().maxCoeff(), 1e-300);
-    EXPECT_LE((in.I_com_L - I).cwiseAbs().maxCoeff() / scale, kInertiaRelative) << name << "\nsca\n"
+    const auto loose = kMuJoCoEigenTolerance.find(file.filename().string() + ":" + name);
+    EXPECT_LE((in.I_com_L - I).cwiseAbs().maxCoeff() / scale,
+              loose == kMuJoCoEigenTolerance.end() ? kInertiaRelative : loose->second) << name << "\nsca\n"
                                                                                   << in.I_com_L << "\nMuJoCo\n" << I;
+    Eigen::Vector3d moments_mj(m->body_inertia + 3 * b), moments = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(in.I_com_L).eigenvalues();
+    std::sort(moments_mj.begin(), moments_mj.end());
+    EXPECT_LE((moments - moments_mj).cwiseAbs().maxCoeff() / std::max(moments_mj.maxCoeff(), 1e-300), kInertiaRelative) << name;
   }
 
   // Joints: q order, qpos0 = ref, limits = range - ref.
@@ -136,7 +153,9 @@ void compareWithMuJoCo(const fs::path& file, std::uint32_t seed) {
   std::vector<int> geom_of_volume(model.volumes.size(), -1);
   for (std::size_t v = 0; v < model.volumes.size(); ++v)
     for (std::size_t g = 0; g < c.geoms.size(); ++g)
-      if (model.volumes[v].source == "mjcf:" + c.geoms[g].where) geom_of_volume[v] = static_cast<int>(g);
+      if (model.volumes[v].source == "mjcf:" + c.geoms[g].where &&
+          (c.geoms[g].name.empty() || c.geoms[g].name == model.volumes[v].name))
+        geom_of_volume[v] = static_cast<int>(g);
 
   // Checked pairs = the pairs MuJoCo's filter lets collide (all volumes come from geoms here).
   std::set<std::pair<int, int>> checked;
@@ -214,7 +233,8 @@ void compareWithMuJoCo(const fs::path& file, std::uint32_t seed) {
             << "configuration " << k << ", volume " << vol.name << " point " << p;
     }
   }
-  RecordProperty("worst_body_pose_error", std::to_string(worst));
+  std::printf("[agreement] %s: worst body pose difference %.2e over %zu configurations\n",
+              file.filename().c_str(), worst, qs.size());
 
   // Keyframes: same relative poses (the free root's keyframe pose is not sca's fixed base).
   ASSERT_EQ(static_cast<int>(model.configurations.size()), m->nkey);
@@ -260,21 +280,29 @@ TEST(MjcfAgainstMuJoCo, EulerSequencesAndAngleUnits) {
   }
 }
 
-// inertiafromgeom="true" over an <inertial>, geoms with mass and density, every solid type.
+// inertiafromgeom="true" over an <inertial>, geoms with mass and density, every solid type: each
+// geom alone, then all in one body.
 TEST(MjcfAgainstMuJoCo, InertiaFromGeoms) {
-  const fs::path file = test::scratchDir("mjcf_inertia") / "inertia.xml";
-  write(file, R"(<mujoco model="inertia"><compiler inertiafromgeom="true" autolimits="true"/>
-  <worldbody><body name="a">
-    <joint name="j" axis="0 1 0"/>
-    <inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
-    <geom name="s" type="sphere" size="0.05" pos="0.1 0 0" density="500"/>
-    <geom name="c" type="capsule" fromto="0 0 0 0.2 0.1 0.3" size="0.03" mass="0.7"/>
-    <geom name="y" type="cylinder" size="0.04 0.1" pos="0 0.2 0" quat="0.7 0.7 0 0"/>
-    <geom name="b" type="box" size="0.05 0.02 0.08" pos="-0.1 0 0" euler="10 20 30"/>
-    <geom name="e" type="ellipsoid" size="0.05 0.03 0.08" pos="0 -0.1 0.1" xyaxes="0 1 0 0 0 1"/>
-    <geom name="v" type="sphere" size="0.02" group="4" contype="0" conaffinity="0"/>
+  const std::vector<std::string> geoms = {
+      R"(<geom name="s" type="sphere" size="0.05" pos="0.1 0 0" density="500"/>)",
+      R"(<geom name="c" type="capsule" fromto="0 0 0 0.2 0.1 0.3" size="0.03" mass="0.7"/>)",
+      R"(<geom name="y" type="cylinder" size="0.04 0.1" pos="0 0.2 0" quat="0.7 0.7 0 0"/>)",
+      R"(<geom name="b" type="box" size="0.05 0.02 0.08" pos="-0.1 0 0" euler="10 20 30"/>)",
+      R"(<geom name="e" type="ellipsoid" size="0.05 0.03 0.08" pos="0 -0.1 0.1" xyaxes="0 1 0 0 0 1"/>)",
+      R"(<geom name="v" type="sphere" size="0.02" group="4" contype="0" conaffinity="0"/>)"};
+  const fs::path dir = test::scratchDir("mjcf_inertia");
+  std::string all;
+  for (const auto& g : geoms) all += g;
+  std::vector<std::string> bodies = geoms;
+  bodies.push_back(all);
+  for (std::size_t k = 0; k < bodies.size(); ++k) {
+    const fs::path file = dir / ("inertia_" + std::to_string(k) + ".xml");
+    write(file, R"(<mujoco model="inertia"><compiler inertiafromgeom="true" autolimits="true"/>
+  <worldbody><geom name="w" type="sphere" size="0.01" pos="0 0 -1"/><body name="a">
+    <joint name="j" axis="0 1 0"/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>)" + bodies[k] + R"(
   </body></worldbody></mujoco>)");
-  compareWithMuJoCo(file, 7);
+    compareWithMuJoCo(file, static_cast<std::uint32_t>(7 + k));
+  }
 }
 
 #else

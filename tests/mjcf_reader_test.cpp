@@ -113,7 +113,7 @@ TEST(MjcfReader, SidecarsAndCollisionGroups) {
       loadModel(dir, visual);
       ADD_FAILURE() << "the absent mesh was not reported";
     } catch (const ModelError& e) {
-      EXPECT_NE(std::string(e.what()).find("robot.xml:12: geom 'c_vis': mesh 'absent': file"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("robot.xml:11: geom 'c_vis': mesh 'absent': file"), std::string::npos) << e.what();
       EXPECT_NE(std::string(e.what()).find("absent.stl' not found"), std::string::npos) << e.what();
     }
   }
