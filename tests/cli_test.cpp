@@ -69,6 +69,26 @@ TEST(Cli, InfoJsonHasTheDocumentedKeys) {
   EXPECT_NE(r.out.find("\"dof\":9"), std::string::npos) << r.out;
 }
 
+// MJCF models: every command reads them; info says how the file was mapped and what it skipped.
+TEST(Cli, MjcfModelsWorkWithEveryCommand) {
+  for (const std::string name : {"mujoco_humanoid", "mjcf_torso"}) {
+    for (const std::string cmd : {"info", "pose", "distance", "dynamics", "cycle"}) {
+      const CliRun r = run(cmd + " " + model(name) + " --json");
+      EXPECT_EQ(r.status, 0) << cmd << " " << name << "\n" << r.out;
+    }
+  }
+  const CliRun info = run("info " + model("mujoco_humanoid") + " --json");
+  for (const char* part : {"\"format\":\"mjcf\"", "\"dof\":21", "free joint 'root' of body 'torso' is taken as a fixed base",
+                           "\"ignored\":[", "<tendon>", "\"mjcf\":\""})
+    EXPECT_NE(info.out.find(part), std::string::npos) << part << "\n" << info.out;
+  const CliRun squat = run("distance " + model("mujoco_humanoid") + " --config squat");
+  EXPECT_EQ(squat.status, 0) << squat.out;
+  const CliRun groups = run("info " + model("mujoco_humanoid") + " --collision-groups 1,x");
+  EXPECT_EQ(groups.status, 2) << groups.out;
+  const CliRun none = run("info " + model("mujoco_humanoid") + " --collision-groups 5 --json");
+  EXPECT_NE(none.out.find("\"volumes\":0"), std::string::npos) << none.out;
+}
+
 TEST(Cli, PoseJsonListsWorldPoints) {
   const CliRun r = run("pose " + model("panda") + " --config default --json");
   ASSERT_EQ(r.status, 0) << r.out;

@@ -166,6 +166,9 @@ TEST(MjcfReader, BadInput) {
       {"bad_inertia", "<body name=\"a\"><inertial pos=\"0 0 0\" mass=\"1\" diaginertia=\"1 1 3\"/><geom size=\"0.1\"/></body>",
        "inertia is not physically valid", 4},
       {"two_orientations", "<body name=\"a\" quat=\"1 0 0 0\" euler=\"0 0 1\"><geom size=\"0.1\"/></body>", "both quat and euler", 4},
+      {"zero_quat", "<body name=\"a\" quat=\"0 0 0 0\"><geom size=\"0.1\"/></body>", "quat: zero quaternion", 4},
+      {"unknown_type", "<body name=\"a\">\n<joint name=\"j\" type=\"screw\"/><geom size=\"0.1\"/></body>", "unknown joint type 'screw'", 5},
+      {"frame", "<body name=\"a\">\n<frame pos=\"0 0 1\"/><geom size=\"0.1\"/></body>", "<frame> is not supported", 5},
       {"range_no_autolimits", "<body name=\"a\"><joint name=\"j\" range=\"0 1\"/><geom size=\"0.1\"/></body>", "", 4},
   };
   for (const BadCase& c : cases) {
