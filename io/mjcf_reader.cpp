@@ -646,8 +646,9 @@ class Reader {
     }
   }
 
-  void readInertial(const Node& node, const std::string& body, Inertia& in) const {
+  void readInertial(const Node& node, const std::string& body, Inertia& in) {
     const std::string what = "<inertial> of body '" + body + "'";
+    out_.ignored.unknownAttributes(node, {"pos", "quat", "euler", "axisangle", "xyaxes", "zaxis", "mass", "diaginertia", "fullinertia"});
     const Attributes a = own(node);
     const Value* mass = get(a, "mass");
     if (!mass) throw ModelError(node.where + ": " + what + " needs the attribute 'mass'");

@@ -88,7 +88,11 @@ Model loadModel(const std::filesystem::path& model_path, const LoadOptions& opti
     model.name = urdf.robot_name;
     model.kinematics = std::move(urdf.kinematics);
     std::vector<std::string> covered;
-    if (!model.sources.ssv.empty()) covered = detail::readSsv(model.sources.ssv, model);
+    if (!model.sources.ssv.empty()) {
+      covered = detail::readSsv(model.sources.ssv, model);
+      if (detail::mjcf::readSsvCollisionGroups(model.sources.ssv))
+        throw ModelError(model.sources.ssv.string() + ": collision_groups: only MJCF models have geom groups");
+    }
     // Volumes from URDF geometry go after the SSV ones, link by link.
     detail::addUrdfVolumes(model.sources.urdf, urdf.collisions, covered, model);
     if (!model.sources.srdf.empty()) {

@@ -188,6 +188,31 @@ TEST(MjcfReader, BadInput) {
   }
 }
 
+// meshdir resolves a collision mesh; until mesh fitting lands it is an error naming geom and file.
+TEST(MjcfReader, CollisionMeshNeedsFitting) {
+  const fs::path dir = test::scratchDir("mjcf_meshdir");
+  fs::create_directories(dir / "meshes");
+  write(dir / "meshes" / "link.stl", "solid link\nendsolid link\n");
+  write(dir / "m.xml", R"(<mujoco model="m"><compiler meshdir="meshes"/><asset><mesh file="link.stl"/></asset>
+<worldbody><geom name="w" size="0.1"/><body name="a"><joint/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
+<geom name="g" type="mesh" mesh="link"/></body></worldbody></mujoco>)");
+  const std::string message = loadError(dir / "m.xml");
+  EXPECT_EQ(message.rfind((dir / "m.xml").string() + ":3: geom 'g': mesh 'link' (" + (dir / "meshes" / "link.stl").string() +
+                              ") cannot be converted yet", 0), 0u) << message;
+  // Without <inertial> the body's inertia would need the mesh: also an error naming it.
+  write(dir / "m.xml", R"(<mujoco model="m"><compiler meshdir="meshes"/><asset><mesh file="link.stl"/></asset>
+<worldbody><body name="a"><joint/>
+<geom name="g" type="mesh" mesh="link" contype="0" conaffinity="0"/></body></worldbody></mujoco>)");
+  EXPECT_NE(loadError(dir / "m.xml").find("m.xml:3: geom 'g' (mesh 'link'): body 'a' takes its inertia from its geoms"), std::string::npos);
+}
+
+TEST(MjcfReader, UnknownExcludeBody) {
+  const fs::path file = test::scratchDir("mjcf_exclude") / "e.xml";
+  write(file, "<mujoco>\n<worldbody><body name=\"a\"><geom size=\"0.1\"/></body></worldbody>\n<contact>\n"
+              "<exclude body1=\"a\" body2=\"nobody\"/></contact></mujoco>");
+  EXPECT_EQ(loadError(file).rfind(file.string() + ":4: unknown body 'nobody'", 0), 0u) << loadError(file);
+}
+
 TEST(MjcfReader, MalformedXmlNamesTheLine) {
   const fs::path file = test::scratchDir("mjcf_malformed") / "m.xml";
   write(file, "<mujoco>\n<worldbody>\n<body name=\"a\">\n</worldbody>\n</mujoco>\n");
