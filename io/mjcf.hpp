@@ -6,6 +6,7 @@
 // Every error is a ModelError starting with "<file>:<line>:".
 
 #include <array>
+#include <cstdint>
 #include <initializer_list>
 #include <filesystem>
 #include <map>
@@ -99,6 +100,8 @@ struct Geom {
   int contype = 1, conaffinity = 1, group = 0;
   std::string mesh;        ///< mesh asset name (type mesh)
   std::string mesh_file;   ///< its file, resolved with meshdir / assetdir; may not exist
+  Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();  ///< the asset's <mesh scale>
+  std::string mesh_unsupported;  ///< the asset's refpos / refquat (not read: such a mesh is refused)
   bool collision_class = false;  ///< its class is, or inherits from, a class named "collision"
 };
 
@@ -129,10 +132,17 @@ struct Contents {
 /// Parse an MJCF file into the kinematic tree, inertias and geoms.
 Contents readMjcf(const std::filesystem::path& file);
 
-/// The collision geoms of links not in `covered` become volumes; MuJoCo's contact filters become
-/// excluded pairs. `groups` (command line, else SSV file) overrides the contype/conaffinity rule.
+/// How mesh geoms are fitted (mesh.hpp, fitSsv): k = 1..max_points, seeded.
+struct MeshFit {
+  std::int32_t max_points = 8;
+  std::uint32_t seed = 1;
+};
+
+/// The collision geoms of links not in `covered` become volumes (mesh geoms fitted); MuJoCo's
+/// contact filters become excluded pairs. `groups` (command line, else SSV file) overrides the
+/// contype/conaffinity rule.
 void addMjcfVolumes(const Contents& contents, const std::vector<std::string>& covered,
-                    const std::optional<std::vector<int>>& groups, Model& model);
+                    const std::optional<std::vector<int>>& groups, const MeshFit& fit, Model& model);
 
 /// The SSV file's `collision_groups: [g, ...]`, if it has one.
 std::optional<std::vector<int>> readSsvCollisionGroups(const std::filesystem::path& ssv_file);

@@ -40,6 +40,8 @@ struct Compiler {
 struct MeshAsset {
   std::string file;
   std::string where;
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();  ///< <mesh scale>
+  std::string unsupported;  ///< an attribute that moves the mesh frame (refpos, refquat), if given
 };
 
 Eigen::Quaterniond axisAngle(const Eigen::Vector3d& unit_axis, double angle) {
@@ -252,8 +254,15 @@ class Reader {
       std::filesystem::path path = std::filesystem::path(file->text).is_absolute()
                                        ? std::filesystem::path(file->text)
                                        : file_.parent_path() / dir / file->text;
-      if (get(a, "scale")) out_.ignored.add("<mesh scale> (meshes are not fitted yet)", m.where);
-      if (!meshes_.emplace(name, MeshAsset{path.string(), m.where}).second)
+      MeshAsset asset{path.string(), m.where};
+      if (const Value* v = get(a, "scale")) {
+        const auto n = numbers(*v, "mesh '" + name + "' scale", 3);
+        asset.scale = {n[0], n[1], n[2]};
+        if (!(asset.scale.array() != 0.0).all()) throw ModelError(v->where + ": mesh '" + name + "': scale has a zero component");
+      }
+      for (const char* key : {"refpos", "refquat"})
+        if (get(a, key)) asset.unsupported = key;
+      if (!meshes_.emplace(name, std::move(asset)).second)
         throw ModelError(m.where + ": repeated mesh name '" + name + "'");
     }
   }
@@ -524,6 +533,8 @@ class Reader {
         if (it == meshes_.end()) throw ModelError(mesh->where + ": " + what + ": unknown mesh '" + mesh->text + "'");
         g.mesh = mesh->text;
         g.mesh_file = it->second.file;
+        g.mesh_scale = it->second.scale;
+        g.mesh_unsupported = it->second.unsupported;
         break;
       }
       default: break;

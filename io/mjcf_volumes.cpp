@@ -10,7 +10,11 @@
 // and half-length (a superset); box -> its 8 corners with a 1 mm radius (a superset); ellipsoid
 // with semi-axes a >= b >= c -> the capsule of radius b along a with end points +-(a - b), which
 // contains it (for |x| <= a - b the section has radius <= b; beyond, (x - a + b)^2 + b^2 (1 - x^2/a^2)
-// <= b^2 reduces to x <= a); mesh -> needs mesh fitting (issue 8), an error until then.
+// <= b^2 reduces to x <= a); mesh (STL, OBJ, COLLADA from meshdir) -> read with the URDF meshes'
+// loader (loadCollisionMesh, mesh.hpp) through <mesh scale> and the geom frame, its convex hull
+// fitted by a swept-sphere volume (fitSsv) in the body frame, with a warning as for URDF meshes.
+// MuJoCo moves a mesh geom's frame to the mesh's inertial frame and its vertices with it; the
+// vertices in the body frame are unchanged, which is all a volume needs.
 //
 // Pairs, as MuJoCo filters contacts (bodies of a link chain count as their body): bodies welded
 // together (same weld body), a body and its parent's weld body unless <flag filterparent=
@@ -21,6 +25,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "sca/errors.hpp"
+#include "io/loaders.hpp"
 #include "io/mjcf.hpp"
 
 namespace sca::detail::mjcf {
@@ -70,10 +75,31 @@ CollisionVolume toVolume(const Geom& g) {
   return v;
 }
 
+/// Mesh geom -> fitted volume in the body (= link) frame. `what` names the geom.
+CollisionVolume fitMeshGeom(const Geom& g, const std::string& what, const std::string& link, const MeshFit& fit_options,
+                            Model& model) {
+  const std::string where = g.where + ": " + what + ": mesh '" + g.mesh + "'";
+  std::error_code ec;
+  if (!std::filesystem::exists(g.mesh_file, ec)) throw ModelError(where + ": file '" + g.mesh_file + "' not found");
+  if (!g.mesh_unsupported.empty())
+    throw ModelError(where + ": <mesh " + g.mesh_unsupported + "> is not read; give the body a volume in the SSV file");
+  const std::string ext = std::filesystem::path(g.mesh_file).extension().string();
+  if (ext == ".msh" || ext == ".MSH")
+    throw ModelError(where + ": '" + g.mesh_file + "': MuJoCo's .msh format is not read (STL, OBJ, COLLADA are)");
+  CollisionVolume v;
+  try {
+    detail::fitMeshVolume(g.mesh_file, g.mesh_file, g.mesh_scale, g.X_BG, {link, fit_options.max_points, fit_options.seed}, v,
+                          model);
+  } catch (const ModelError& e) {
+    throw ModelError(where + ": " + e.what());
+  }
+  return v;
+}
+
 }  // namespace
 
 void addMjcfVolumes(const Contents& c, const std::vector<std::string>& covered,
-                    const std::optional<std::vector<int>>& groups, Model& model) {
+                    const std::optional<std::vector<int>>& groups, const MeshFit& fit, Model& model) {
   const std::size_t n = c.geoms.size();
   std::vector<bool> selected(n, false);
   bool by_masks = false;
@@ -113,19 +139,11 @@ void addMjcfVolumes(const Contents& c, const std::vector<std::string>& covered,
       model.notes.push_back(g.where + ": " + what + " (" + std::string(toString(g.type)) + ") is unbounded, not a volume");
       continue;
     }
-    if (g.type == GeomType::kMesh) {
-      std::error_code ec;
-      if (!std::filesystem::exists(g.mesh_file, ec))
-        throw ModelError(g.where + ": " + what + ": mesh '" + g.mesh + "': file '" + g.mesh_file + "' not found");
-      throw ModelError(g.where + ": " + what + ": mesh '" + g.mesh + "' (" + g.mesh_file +
-                       ") cannot be converted yet (mesh fitting is not in this build); give body '" + body.name +
-                       "' a volume in the SSV file, or list it under ignore_urdf_collision");
-    }
-    CollisionVolume v = toVolume(g);
+    CollisionVolume v = g.type == GeomType::kMesh ? fitMeshGeom(g, what, link, fit, model) : toVolume(g);
     v.link = body.link;
     v.name = g.name.empty() ? body.name + "_geom" + std::to_string(index_on_body) : g.name;
     if (model.findVolume(v.name)) v.name += "_" + std::to_string(i);
-    v.source = "mjcf:" + g.where;
+    if (v.source.empty()) v.source = "mjcf:" + g.where;
     model.volumes.push_back(v);
     geom_of_volume.push_back(i);
   }

@@ -152,7 +152,7 @@ TEST_F(Reasons, AnSrdfAddsToParentChildAdjacency) {
   // The SRDF's reason wins where it names an adjacent pair.
   std::ofstream(dir_ / "mine.srdf") << R"(<robot name="reasons"><disable_collisions link1="c" link2="d" reason="User"/>
     <disable_collisions link1="base" link2="f" reason="Never"/></robot>)";
-  const Model m = loadModel(dir_, {dir_ / "mine.srdf"});
+  const Model m = loadModel(dir_, LoadOptions{.srdf = dir_ / "mine.srdf"});
   std::map<std::string, int> by_reason;
   for (const auto& e : m.excluded_pairs) ++by_reason[e.reason];
   EXPECT_EQ(by_reason, (std::map<std::string, int>{{"Adjacent", 4}, {"Never", 1}, {"User", 1}}));
@@ -183,7 +183,7 @@ TEST(AdjacencyWithAnSrdf, TheBundledSrdfsKeepTheirCounts) {
 
 TEST_F(Reasons, AMissingSrdfFileIsAModelErrorNamingIt) {
   try {
-    loadModel(dir_, {dir_ / "nosuch.srdf"});
+    loadModel(dir_, LoadOptions{.srdf = dir_ / "nosuch.srdf"});
     FAIL() << "no error";
   } catch (const ModelError& e) {
     EXPECT_NE(std::string(e.what()).find("nosuch.srdf"), std::string::npos) << e.what();
@@ -286,7 +286,7 @@ TEST(ExclusionsSrdf, LoadModelReadsTheSameExclusionsAndConfigurationsBack) {
   const ExclusionResult r = computeExclusions(panda, options);
   const fs::path file = test::scratchDir("exclusions_round_trip") / "panda.srdf";
   std::ofstream(file) << exclusionsSrdf(panda, r);
-  const Model back = loadModel(test::modelsDir() / "panda", {file});
+  const Model back = loadModel(test::modelsDir() / "panda", LoadOptions{.srdf = file});
   std::set<std::tuple<std::string, std::string, std::string>> expected;
   for (const auto& e : r.disabled)
     expected.emplace(panda.kinematics.links[e.link_a].name, panda.kinematics.links[e.link_b].name, std::string(toString(e.reason)));
@@ -319,7 +319,7 @@ TEST_P(BundledModel, NoBrakeAtTheZeroConfigurationWithTheGeneratedExclusions) {
   options.samples = 100;
   const fs::path file = test::scratchDir("exclusions_" + GetParam()) / "generated.srdf";
   std::ofstream(file) << exclusionsSrdf(own, computeExclusions(own, options));
-  const Model model = loadModel(dir, {file});
+  const Model model = loadModel(dir, LoadOptions{.srdf = file});
   for (const std::string implementation : {"reference", "optimized"}) {
     PipelineOptions po;
     po.implementation = implementation;

@@ -1,12 +1,15 @@
 // The MJCF reader on its own (tests/mjcf_mujoco_test.cpp compares it with MuJoCo): the bundled
 // MJCF models load with the expected counts, notes and ignored items; sidecars (SSV, SRDF) and the
 // collision-group choices work; every kind of bad input is a ModelError naming file and line.
+#include <array>
+#include <cmath>
 #include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "sca/errors.hpp"
+#include "sca/mesh.hpp"
 #include "sca/model_io.hpp"
 #include "support/test_support.hpp"
 
@@ -188,17 +191,72 @@ TEST(MjcfReader, BadInput) {
   }
 }
 
-// meshdir resolves a collision mesh; until mesh fitting lands it is an error naming geom and file.
-TEST(MjcfReader, CollisionMeshNeedsFitting) {
+// meshdir resolves a collision mesh: read through <mesh scale> and the geom frame, fitted in the
+// body frame; an unreadable, .msh or refpos mesh is an error naming geom and file.
+TEST(MjcfReader, CollisionMeshFitted) {
   const fs::path dir = test::scratchDir("mjcf_meshdir");
   fs::create_directories(dir / "meshes");
-  write(dir / "meshes" / "link.stl", "solid link\nendsolid link\n");
-  write(dir / "m.xml", R"(<mujoco model="m"><compiler meshdir="meshes"/><asset><mesh file="link.stl"/></asset>
+  // A tetrahedron with edges 0.1 m along the axes, scaled by (2, 1, 0.5).
+  const std::vector<Eigen::Vector3d> vertices = {{0, 0, 0}, {0.1, 0, 0}, {0, 0.1, 0}, {0, 0, 0.1}};
+  const std::vector<std::array<int, 3>> faces = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  std::ofstream stl(dir / "meshes" / "link.stl");
+  stl << "solid link\n";
+  for (const auto& f : faces) {
+    stl << "facet normal 0 0 0\nouter loop\n";
+    for (int i : f) stl << "vertex " << vertices[i].x() << " " << vertices[i].y() << " " << vertices[i].z() << "\n";
+    stl << "endloop\nendfacet\n";
+  }
+  stl << "endsolid link\n";
+  stl.close();
+  const std::string header = R"(<mujoco model="m"><compiler meshdir="meshes"/><asset><mesh file="link.stl" scale="2 1 0.5"/></asset>
+<worldbody><geom name="w" size="0.1"/><body name="a"><joint/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
+)";
+  write(dir / "m.xml", header + R"(<geom name="g" type="mesh" mesh="link" pos="0.3 0 0" euler="0 0 90"/></body></worldbody></mujoco>)");
+  const Model m = loadModel(dir / "m.xml");
+  const auto g = m.findVolume("g");
+  ASSERT_TRUE(g);
+  const CollisionVolume& v = m.volumes[*g];
+  EXPECT_EQ(v.source, "fit:" + (dir / "meshes" / "link.stl").string());
+  EXPECT_EQ(v.mesh_path, dir / "meshes" / "link.stl");
+  // Every scaled vertex, through the geom frame (pos, then z rotated by 90 deg: (x, y) -> (-y, x)),
+  // lies inside the volume; the volume is no larger than its bounding sphere would be.
+  for (const auto& p : vertices) {
+    const Eigen::Vector3d p_B(0.3 - 1.0 * p.y(), 2.0 * p.x(), 0.5 * p.z());
+    EXPECT_LE(distanceToHull(p_B, v.p_L), v.radius + 1e-9) << p_B.transpose();
+  }
+  EXPECT_LE(ssvVolume(v.p_L, v.radius), 4.0 / 3.0 * 3.14159265358979 * std::pow(0.2, 3));
+  bool warned = false;
+  for (const auto& w : m.warnings) warned |= w.kind == "volume_fitted" && w.subject == "a";
+  EXPECT_TRUE(warned);
+
+  write(dir / "meshes" / "empty.stl", "solid link\nendsolid link\n");
+  write(dir / "m.xml", R"(<mujoco model="m"><compiler meshdir="meshes"/><asset><mesh file="empty.stl"/></asset>
+<worldbody><geom name="w" size="0.1"/><body name="a"><joint/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
+<geom name="g" type="mesh" mesh="empty"/></body></worldbody></mujoco>)");
+  std::string message = loadError(dir / "m.xml");
+  EXPECT_EQ(message.rfind((dir / "m.xml").string() + ":3: geom 'g': mesh 'empty': ", 0), 0u) << message;
+  EXPECT_NE(message.find((dir / "meshes" / "empty.stl").string()), std::string::npos) << message;
+
+  write(dir / "meshes" / "link.msh", "not read");
+  write(dir / "m.xml", R"(<mujoco model="m"><compiler meshdir="meshes"/><asset><mesh name="link" file="link.msh"/></asset>
 <worldbody><geom name="w" size="0.1"/><body name="a"><joint/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
 <geom name="g" type="mesh" mesh="link"/></body></worldbody></mujoco>)");
-  const std::string message = loadError(dir / "m.xml");
-  EXPECT_EQ(message.rfind((dir / "m.xml").string() + ":3: geom 'g': mesh 'link' (" + (dir / "meshes" / "link.stl").string() +
-                              ") cannot be converted yet", 0), 0u) << message;
+  message = loadError(dir / "m.xml");
+  EXPECT_NE(message.find(":3: geom 'g': mesh 'link': '" + (dir / "meshes" / "link.msh").string() + "': MuJoCo's .msh"),
+            std::string::npos) << message;
+
+  write(dir / "m.xml", R"(<mujoco model="m"><compiler meshdir="meshes"/><asset><mesh file="link.stl" refpos="0 0 1"/></asset>
+<worldbody><geom name="w" size="0.1"/><body name="a"><joint/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
+<geom name="g" type="mesh" mesh="link"/></body></worldbody></mujoco>)");
+  message = loadError(dir / "m.xml");
+  EXPECT_NE(message.find(":3: geom 'g': mesh 'link': <mesh refpos> is not read"), std::string::npos) << message;
+
+  write(dir / "m.xml", R"(<mujoco model="m"><compiler meshdir="meshes"/><asset><mesh file="missing.stl"/></asset>
+<worldbody><geom name="w" size="0.1"/><body name="a"><joint/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
+<geom name="g" type="mesh" mesh="missing"/></body></worldbody></mujoco>)");
+  message = loadError(dir / "m.xml");
+  EXPECT_NE(message.find(":3: geom 'g': mesh 'missing': file '" + (dir / "meshes" / "missing.stl").string() + "' not found"),
+            std::string::npos) << message;
   // Without <inertial> the body's inertia would need the mesh: also an error naming it.
   write(dir / "m.xml", R"(<mujoco model="m"><compiler meshdir="meshes"/><asset><mesh file="link.stl"/></asset>
 <worldbody><body name="a"><joint/>

@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 
 #include "sca/model.hpp"
+#include "sca/model_io.hpp"
 
 namespace sca::cli {
 
@@ -58,18 +59,20 @@ const std::vector<Command>& commands();
 ParsedArgs parseArgs(const Command& command, const std::vector<std::string>& argv);
 void printHelp(const Command& command, std::ostream& out);
 
-/// Options shared by commands that take a configuration.
+/// Options of every command that reads a model: --package-path, --strict-inertia, --srdf,
+/// --collision-groups (MJCF).
+std::vector<OptionSpec> modelOptions();
+/// The LoadOptions those options select (UsageError for an empty --package-path or a
+/// --collision-groups item that is not a whole number).
+LoadOptions loadOptions(const ParsedArgs& args);
+
+/// Options shared by commands that take a configuration (modelOptions() included).
 std::vector<OptionSpec> configurationOptions();
 /// The q selected by --config NAME or --q v1,v2,... (default: all zeros).
 /// Throws UsageError for an unknown configuration or a q of the wrong length / non-number.
 Eigen::VectorXd selectConfiguration(const Model& model, const ParsedArgs& args);
 /// Parse "v1,v2,..." into a vector of the expected size (UsageError naming `what` otherwise).
 Eigen::VectorXd parseVector(const std::string& text, std::int32_t expected_size, const std::string& what);
-
-/// Options shared by every command that reads a model (--srdf FILE, --collision-groups for MJCF).
-std::vector<OptionSpec> modelOptions();
-/// The model named by the first positional argument, read with the model options.
-Model loadModelArg(const ParsedArgs& args);
 
 /// Minimal streaming JSON writer: commas and quoting handled; non-finite numbers become null.
 class JsonWriter {

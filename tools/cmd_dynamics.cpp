@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "sca/dynamics.hpp"
+#include "sca/kinematics.hpp"
 #include "sca/model_io.hpp"
 #include "tools/cli.hpp"
 
@@ -13,7 +14,7 @@ namespace sca::cli {
 namespace {
 
 int runDynamics(const ParsedArgs& args, std::ostream& out) {
-  const Model model = loadModelArg(args);
+  const Model model = loadModel(args.positional[0], loadOptions(args));
   const Eigen::VectorXd q = selectConfiguration(model, args);
   const std::string backend_name = args.value("backend").value_or("reference");
   // An unknown name throws std::invalid_argument: main reports it as a usage error (status 2).
@@ -21,7 +22,9 @@ int runDynamics(const ParsedArgs& args, std::ostream& out) {
   const auto n = model.dof();
   Eigen::MatrixXd M(n, n);
   Eigen::VectorXd g(n);
-  backend->setConfiguration(q);
+  std::vector<Eigen::Isometry3d> X_WL(model.kinematics.links.size());
+  computeLinkPoses(model, q, X_WL);  // (2), handed to the backend as a cycle does
+  backend->setConfiguration(q, X_WL);
   backend->massMatrix(M);
   backend->gravityTorques(g);
 
@@ -54,7 +57,6 @@ int runDynamics(const ParsedArgs& args, std::ostream& out) {
 
 std::vector<OptionSpec> dynamicsOptions() {
   auto o = configurationOptions();
-  for (auto& m : modelOptions()) o.push_back(m);
   o.push_back({"backend", "NAME", "dynamics backend: reference (default), simbody"});
   o.push_back({"json", "", "machine-readable output"});
   return o;

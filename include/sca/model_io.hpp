@@ -3,6 +3,7 @@
 /// Loading a Model from files: URDF (urdfdom) for the tree and inertias, SRDF for excluded pairs
 /// and named configurations, an SSV file (YAML) for volumes and avoidance parameters.
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -12,9 +13,20 @@
 
 namespace sca {
 
-/// Choices a command line can make about how a model file is read.
+/// How loadModel reads what the files leave open. The default reads a URDF as published:
+/// package:// URIs against the environment and the URDF's ancestors, invalid inertias repaired
+/// (with a warning), mesh links without an SSV entry fitted on the fly.
 struct LoadOptions {
-  /// The SRDF to read instead of the one beside the URDF (empty: <stem>.srdf if it exists).
+  /// Package roots searched first for package://NAME/... (the folders that hold NAME), then
+  /// SCA_PACKAGE_PATH, ROS_PACKAGE_PATH (when use_environment) and the URDF's ancestor folders.
+  std::vector<std::filesystem::path> package_path;
+  bool use_environment = true;
+  /// An inertia that is not physically valid is an error instead of a repair (also the SSV
+  /// file's `inertia: strict`).
+  bool strict_inertia = false;
+  std::int32_t max_fit_points = 8;  ///< k = 1..max_fit_points generating points per fitted mesh
+  std::uint32_t fit_seed = 1;       ///< seed of the fit's randomized moves (deterministic)
+  /// The SRDF to read instead of the one found beside the URDF (or in ../srdf/).
   std::filesystem::path srdf;
   /// MJCF: the geom groups that are collision geometry, overriding the SSV file's
   /// `collision_groups` and the contype/conaffinity selection (README.md, "MJCF models").
