@@ -166,9 +166,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"ZeroAxis", "tiny.urdf", "<axis xyz=\"1 0 0\"/>", "<axis xyz=\"0 0 0\"/>", {"tiny.urdf:14:", "joint 'j2'", "zero length"}},
         BadCase{"NonFiniteOrigin", "tiny.urdf", "<origin xyz=\"0 0 0.4\"/>", "<origin xyz=\"0 nan 0.4\"/>", {"tiny.urdf", "j2"}},
         BadCase{"NonFiniteMass", "tiny.urdf", "<mass value=\"0.5\"/>", "<mass value=\"inf\"/>", {"tiny.urdf", "lower"}},
-        BadCase{"InvalidInertia", "tiny.urdf", "izz=\"0.001\"/></inertial>\n    <collision><origin xyz=\"0 0 0.2\"/>", "izz=\"0.5\"/></inertial>\n    <collision><origin xyz=\"0 0 0.2\"/>", {"tiny.urdf:10:", "link 'upper'", "triangle inequality"}},
         BadCase{"NegativeCylinderRadius", "tiny.urdf", "cylinder radius=\"0.05\"", "cylinder radius=\"-0.05\"", {"tiny.urdf", "upper"}},
-        BadCase{"MeshWithoutSsv", "tiny.urdf", "<sphere radius=\"0.04\"/>", "<mesh filename=\"package://tiny/lower.stl\"/>", {"tiny.urdf:23:", "link 'lower'", "lower.stl", "SSV"}},
+        // An invalid inertia is repaired by default (real_robot_io_test: Inertia.*); a mesh is fitted, so a missing one is the error.
+        BadCase{"MeshMissing", "tiny.urdf", "<sphere radius=\"0.04\"/>", "<mesh filename=\"package://tiny/lower.stl\"/>", {"tiny.urdf:23:", "link 'lower'", "package://tiny/lower.stl"}},
         BadCase{"UnsupportedJointType", "tiny.urdf", "type=\"prismatic\"", "type=\"floating\"", {"tiny.urdf", "j2", "not supported"}},
         BadCase{"MalformedSrdf", "tiny.srdf", "reason=\"Adjacent\"/>", "reason=\"Adjacent\">", {"tiny.srdf", "malformed XML"}},
         BadCase{"SrdfUnknownLink", "tiny.srdf", "link2=\"upper\"", "link2=\"uper\"", {"tiny.srdf:3:", "unknown link 'uper'"}},
