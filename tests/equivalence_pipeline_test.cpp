@@ -422,13 +422,15 @@ TEST_P(BundledModelPipeline, SameOutputsOnTheStandardWorkload) {
   std::normal_distribution<double> speed(0.0, 0.3);
   int failures = 0;
   const std::vector<Eigen::VectorXd> qs = standardWorkload(model, {200, 0.5, 2011});
+  const auto dynamics = makeDynamicsBackend("reference", model);
   for (std::size_t k = 0; k < qs.size() && failures < 20; ++k) {
-    const CycleInput in{qs[k], Eigen::VectorXd::NullaryExpr(model.dof(), [&] { return speed(rng); }), {}};
+    const Eigen::VectorXd qd = Eigen::VectorXd::NullaryExpr(model.dof(), [&] { return speed(rng); });
+    const CycleInput in{qs[k], qd};
     reference->reset();
     optimized->reset();
     reference->step(in, out_r);
     optimized->step(in, out_o);
-    failures += compare(out_r, out_o, GetParam(), GetParam() + " config " + std::to_string(k));
+    failures += compare(model, out_r, out_o, qs[k], *dynamics, GetParam(), GetParam() + " config " + std::to_string(k)).failures;
   }
 }
 INSTANTIATE_TEST_SUITE_P(Models, BundledModelPipeline, ::testing::ValuesIn(test::bundledModels()));

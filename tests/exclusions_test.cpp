@@ -325,7 +325,8 @@ TEST_P(BundledModel, NoBrakeAtTheZeroConfigurationWithTheGeneratedExclusions) {
     po.implementation = implementation;
     auto pipeline = makePipeline(model, po);
     CycleOutput out = pipeline->makeOutput();
-    const CycleInput in{Eigen::VectorXd::Zero(model.dof()), Eigen::VectorXd::Zero(model.dof()), {}};
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model.dof());
+    const CycleInput in{zero, zero};
     EXPECT_NE(pipeline->step(in, out), CycleMode::kBrakesEngaged) << implementation;
     EXPECT_EQ(out.reason, StopReason::kNone) << implementation << ": " << toString(out.reason);
   }
