@@ -80,6 +80,18 @@ struct UrdfVolumeOptions {
 void addUrdfVolumes(const std::filesystem::path& urdf_file, const std::vector<UrdfCollision>& collisions,
                     const std::vector<std::string>& covered, const UrdfVolumeOptions& options, Model& model);
 
+/// One mesh fitted as a volume of `link` (URDF meshes, MJCF mesh geoms): the file's vertices
+/// scaled, through X_LM into the link frame, their convex hull fitted (fitSsv, mesh.hpp); sets
+/// v's radius, points, source "fit:<uri>" and mesh fields, and adds a `volume_fitted` warning.
+/// @throws ModelError naming the file (unreadable, no triangles).
+struct MeshFitTarget {
+  std::string link;
+  std::int32_t max_points = 8;
+  std::uint32_t seed = 1;
+};
+void fitMeshVolume(const std::filesystem::path& file, const std::string& uri, const Eigen::Vector3d& scale,
+                   const Eigen::Isometry3d& X_LM, const MeshFitTarget& target, CollisionVolume& v, Model& model);
+
 /// Apply an SRDF file: disable_collisions -> excluded volume pairs, group_state -> configurations.
 void readSrdf(const std::filesystem::path& file, Model& model);
 

@@ -1,5 +1,5 @@
-// loadModel: find the files, read URDF, SSV, check inertias, URDF volumes (meshes fitted), SRDF,
-// then validate (finalizeModel).
+// loadModel: find the files, read URDF or MJCF, SSV, check inertias, volumes from geometry
+// (URDF meshes fitted), SRDF, then validate (finalizeModel).
 #include "sca/model_io.hpp"
 
 #include <algorithm>
@@ -8,6 +8,7 @@
 #include "sca/errors.hpp"
 #include "sca/exclusions.hpp"
 #include "io/loaders.hpp"
+#include "io/mjcf.hpp"
 
 namespace sca {
 namespace {
@@ -42,31 +43,57 @@ fs::path findSrdf(const fs::path& urdf) {
   return found.size() == 1 ? found.front() : fs::path();
 }
 
+/// The kinematics file of a model directory: NAME.urdf, else NAME.xml (MJCF), else its one .urdf
+/// (urdfFilesIn).
+fs::path modelFileIn(const fs::path& path, const fs::path& dir) {
+  const std::string stem = dir.filename().string();
+  for (const char* ext : {".urdf", ".xml"})
+    if (fs::exists(dir / (stem + ext))) return dir / (stem + ext);
+  const std::vector<fs::path> found = urdfFilesIn(dir);
+  if (found.size() != 1)
+    throw ModelError(path.string() + ": model directory must hold " + stem + ".urdf or " + stem + ".xml" +
+                     (found.empty() ? std::string(" (no .urdf file found)") : std::string(" (several .urdf files, none named so)")));
+  return found.front();
+}
+
 ModelSources locate(const fs::path& path) {
   ModelSources s;
   std::error_code ec;
+  fs::path file;
   if (fs::is_directory(path, ec)) {
-    const fs::path dir = fs::weakly_canonical(path, ec);
-    const std::string stem = dir.filename().string();
-    s.urdf = dir / (stem + ".urdf");
-    if (!fs::exists(s.urdf)) {
-      const std::vector<fs::path> found = urdfFilesIn(dir);
-      if (found.size() != 1)
-        throw ModelError(path.string() + ": model directory must hold " + stem + ".urdf" +
-                         (found.empty() ? std::string(" (no .urdf file found)") : std::string(" (several .urdf files, none named so)")));
-      s.urdf = found.front();
-    }
+    file = modelFileIn(path, fs::weakly_canonical(path, ec));
   } else if (fs::exists(path, ec)) {
-    if (path.extension() != ".urdf") throw ModelError(path.string() + ": expected a model directory or a .urdf file");
-    s.urdf = path;
+    if (path.extension() != ".urdf" && path.extension() != ".xml")
+      throw ModelError(path.string() + ": expected a model directory, a .urdf or a .xml (MJCF) file");
+    file = path;
   } else {
     throw ModelError(path.string() + ": no such model directory or file");
   }
-  const fs::path base = s.urdf.parent_path() / s.urdf.stem();
-  s.srdf = findSrdf(s.urdf);
+  (file.extension() == ".xml" ? s.mjcf : s.urdf) = file;
+  const fs::path base = file.parent_path() / file.stem();
+  s.srdf = findSrdf(file);
   s.ssv = base.string() + ".ssv.yaml";
   if (!fs::exists(s.ssv)) s.ssv.clear();
   return s;
+}
+
+/// MJCF: tree and inertias, SSV, geom volumes and MuJoCo's contact filters, keyframes.
+void readMjcfModel(Model& model, const LoadOptions& options) {
+  detail::mjcf::Contents mjcf = detail::mjcf::readMjcf(model.sources.mjcf);
+  model.name = mjcf.model_name;
+  model.kinematics = std::move(mjcf.kinematics);
+  if (mjcf.gravity) model.params.gravity_W = *mjcf.gravity;  // the SSV file may override it
+  std::vector<std::string> covered;
+  std::optional<std::vector<int>> groups = options.mjcf_collision_groups;
+  if (!model.sources.ssv.empty()) {
+    // MJCF inertias are checked by the reader as MuJoCo's compiler does (always strict).
+    covered = detail::readSsv(model.sources.ssv, model).covered;
+    if (!groups) groups = detail::mjcf::readSsvCollisionGroups(model.sources.ssv);
+  }
+  model.configurations = std::move(mjcf.keyframes);
+  model.notes = std::move(mjcf.notes);
+  detail::mjcf::addMjcfVolumes(mjcf, covered, groups, {options.max_fit_points, options.fit_seed}, model);
+  model.ignored = mjcf.ignored.list();
 }
 
 }  // namespace
@@ -81,24 +108,33 @@ Model loadModel(const fs::path& model_path, const LoadOptions& options) {
       throw ModelError(options.srdf.string() + ": no such SRDF file");
     model.sources.srdf = options.srdf;
   }
-  detail::UrdfContents urdf = detail::readUrdf(model.sources.urdf);
-  model.name = urdf.robot_name;
-  model.kinematics = std::move(urdf.kinematics);
-  detail::SsvContents ssv;
-  if (!model.sources.ssv.empty()) ssv = detail::readSsv(model.sources.ssv, model);
-  detail::applyInertiaPolicy(model.sources.urdf, urdf.link_lines, options.strict_inertia || ssv.strict_inertia, model);
-  // Volumes from URDF geometry go after the SSV ones, link by link.
-  detail::UrdfVolumeOptions volume_options{
-      detail::makeMeshResolver(model.sources.urdf, options.package_path, options.use_environment),
-      options.max_fit_points, options.fit_seed};
-  detail::addUrdfVolumes(model.sources.urdf, urdf.collisions, ssv.covered, volume_options, model);
-  // Adjacent links are not checked (README.md, "Pairs that are not checked"): with an SRDF, its
-  // pairs (their reasons first) and MoveIt's parent-child adjacency; without one, adjacency of
-  // rigid bodies.
-  if (!model.sources.srdf.empty()) detail::readSrdf(model.sources.srdf, model);
-  const Adjacency rule = model.sources.srdf.empty() ? Adjacency::kRigidBodies : Adjacency::kLinks;
-  for (const auto& [a, b] : adjacentLinkPairs(model, rule)) excludeLinkPair(model, a, b, "Adjacent");
-  std::string origin = model.sources.urdf.string();
+  if (!model.sources.mjcf.empty()) {
+    readMjcfModel(model, options);  // MuJoCo's contact filters exclude pairs; the SRDF adds to them
+    if (!model.sources.srdf.empty()) detail::readSrdf(model.sources.srdf, model);
+  } else {
+    detail::UrdfContents urdf = detail::readUrdf(model.sources.urdf);
+    model.name = urdf.robot_name;
+    model.kinematics = std::move(urdf.kinematics);
+    detail::SsvContents ssv;
+    if (!model.sources.ssv.empty()) {
+      ssv = detail::readSsv(model.sources.ssv, model);
+      if (detail::mjcf::readSsvCollisionGroups(model.sources.ssv))
+        throw ModelError(model.sources.ssv.string() + ": collision_groups: only MJCF models have geom groups");
+    }
+    detail::applyInertiaPolicy(model.sources.urdf, urdf.link_lines, options.strict_inertia || ssv.strict_inertia, model);
+    // Volumes from URDF geometry go after the SSV ones, link by link.
+    detail::UrdfVolumeOptions volume_options{
+        detail::makeMeshResolver(model.sources.urdf, options.package_path, options.use_environment),
+        options.max_fit_points, options.fit_seed};
+    detail::addUrdfVolumes(model.sources.urdf, urdf.collisions, ssv.covered, volume_options, model);
+    // Adjacent links are not checked (README.md, "Pairs that are not checked"): with an SRDF, its
+    // pairs (their reasons first) and MoveIt's parent-child adjacency; without one, adjacency of
+    // rigid bodies.
+    if (!model.sources.srdf.empty()) detail::readSrdf(model.sources.srdf, model);
+    const Adjacency rule = model.sources.srdf.empty() ? Adjacency::kRigidBodies : Adjacency::kLinks;
+    for (const auto& [a, b] : adjacentLinkPairs(model, rule)) excludeLinkPair(model, a, b, "Adjacent");
+  }
+  std::string origin = (model.sources.mjcf.empty() ? model.sources.urdf : model.sources.mjcf).string();
   if (!model.sources.ssv.empty()) origin += " + " + model.sources.ssv.filename().string();
   if (!model.sources.srdf.empty()) origin += " + " + model.sources.srdf.filename().string();
   finalizeModel(model, origin);

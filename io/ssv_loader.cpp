@@ -194,7 +194,9 @@ SsvContents readSsv(const std::filesystem::path& file, Model& model) {
   const YAML::Node root = loadYaml(file);
   SsvContents out;
   if (root.IsNull()) return out;
-  r.checkKeys(root, {"name", "parameters", "control", "volumes", "ignore_urdf_collision", "inertia"}, "top level");
+  // collision_groups: MJCF geom groups, read by the MJCF reader (mjcf_volumes.cpp).
+  r.checkKeys(root, {"name", "parameters", "control", "volumes", "ignore_urdf_collision", "inertia", "collision_groups"},
+              "top level");
   if (const YAML::Node p = root["parameters"]) readParameters(r, p, model.params);
   if (const YAML::Node c = root["control"]) readControl(r, c, model);
   if (const YAML::Node ignore = root["ignore_urdf_collision"]) out.covered = readIgnoredLinks(r, ignore, model);

@@ -37,25 +37,30 @@ void fitMesh(const UrdfCollision& c, const std::string& where, const UrdfVolumeO
   if (!(c.mesh_scale.array() != 0.0).all())
     throw ModelError(where + ": mesh '" + c.mesh_file + "': scale has a zero component");
   const std::filesystem::path file = resolveMeshUri(options.resolver, c.mesh_file, where);
-  const TriangleMesh mesh = loadCollisionMesh(file, c.mesh_scale);
-  std::vector<Eigen::Vector3d> p_L;
-  p_L.reserve(mesh.vertices.size());
-  for (const auto& p_M : mesh.vertices) p_L.push_back(c.X_LG * p_M);
-  const ConvexHull hull = convexHull(p_L);
-  const SsvFit fit = fitSsv(hull.vertices, options.max_fit_points, options.fit_seed);
-  v.radius = fit.radius;
-  v.p_L = fit.points;
-  v.source = "fit:" + c.mesh_file;
-  v.mesh_path = file;
-  v.mesh_scale = c.mesh_scale;
-  v.X_LM = c.X_LG;
-  char text[160];
-  std::snprintf(text, sizeof text, "%zu points, radius %.4f m, volume %.3g m^3 = %.2f x the mesh hull's", fit.points.size(),
-                fit.radius, fit.volume, hull.volume > 0.0 ? fit.volume / hull.volume : 0.0);
-  model.warnings.push_back({c.link, "volume_fitted", "no SSV entry: fitted mesh '" + c.mesh_file + "': " + text});
+  fitMeshVolume(file, c.mesh_file, c.mesh_scale, c.X_LG, {c.link, options.max_fit_points, options.fit_seed}, v, model);
 }
 
 }  // namespace
+
+void fitMeshVolume(const std::filesystem::path& file, const std::string& uri, const Eigen::Vector3d& scale,
+                   const Eigen::Isometry3d& X_LM, const MeshFitTarget& target, CollisionVolume& v, Model& model) {
+  const TriangleMesh mesh = loadCollisionMesh(file, scale);
+  std::vector<Eigen::Vector3d> p_L;
+  p_L.reserve(mesh.vertices.size());
+  for (const auto& p_M : mesh.vertices) p_L.push_back(X_LM * p_M);
+  const ConvexHull hull = convexHull(p_L);
+  const SsvFit fit = fitSsv(hull.vertices, target.max_points, target.seed);
+  v.radius = fit.radius;
+  v.p_L = fit.points;
+  v.source = "fit:" + uri;
+  v.mesh_path = file;
+  v.mesh_scale = scale;
+  v.X_LM = X_LM;
+  char text[160];
+  std::snprintf(text, sizeof text, "%zu points, radius %.4f m, volume %.3g m^3 = %.2f x the mesh hull's", fit.points.size(),
+                fit.radius, fit.volume, hull.volume > 0.0 ? fit.volume / hull.volume : 0.0);
+  model.warnings.push_back({target.link, "volume_fitted", "no SSV entry: fitted mesh '" + uri + "': " + text});
+}
 
 void addUrdfVolumes(const std::filesystem::path& urdf_file, const std::vector<UrdfCollision>& collisions,
                     const std::vector<std::string>& covered, const UrdfVolumeOptions& options, Model& model) {

@@ -96,3 +96,16 @@ else()
   add_test(NAME viewer_browser COMMAND sh -c "echo 'SKIPPED: node/npm missing, the viewer was not built (scripts/install-deps.sh installs them)'; exit 77")
   set_tests_properties(viewer_browser PROPERTIES LABELS integration SKIP_RETURN_CODE 77)
 endif()
+
+# The MJCF reader against MuJoCo (tests/mjcf_mujoco_test.cpp): Debian's libmujoco-dev is a test
+# dependency only; without it the test reports itself skipped.
+find_package(mujoco QUIET)
+if(TARGET mjcf_mujoco_test)
+  if(mujoco_FOUND)
+    target_link_libraries(mjcf_mujoco_test PRIVATE mujoco::mujoco)
+    target_compile_definitions(mjcf_mujoco_test PRIVATE SCA_HAVE_MUJOCO=1)
+  else()
+    message(STATUS "libmujoco not found: mjcf_mujoco_test will be skipped")
+    target_compile_definitions(mjcf_mujoco_test PRIVATE SCA_HAVE_MUJOCO=0)
+  endif()
+endif()

@@ -90,7 +90,8 @@ void printHelp(const Command& command, std::ostream& out) {
 std::vector<OptionSpec> modelOptions() {
   return {{"package-path", "DIR[:DIR...]", "folders holding ROS packages, for package:// mesh URIs (before SCA_PACKAGE_PATH, ROS_PACKAGE_PATH)"},
           {"strict-inertia", "", "refuse a physically invalid inertia instead of repairing it"},
-          {"srdf", "FILE", "read this SRDF instead of the one beside the URDF (e.g. from sca exclusions)"}};
+          {"srdf", "FILE", "read this SRDF instead of the one beside the URDF (e.g. from sca exclusions)"},
+          {"collision-groups", "G1,G2,...", "MJCF: the geom groups that are collision geometry (README.md, MJCF models)"}};
 }
 
 LoadOptions loadOptions(const ParsedArgs& args) {
@@ -104,6 +105,22 @@ LoadOptions loadOptions(const ParsedArgs& args) {
   }
   options.strict_inertia = args.has("strict-inertia");
   if (const auto srdf = args.value("srdf")) options.srdf = *srdf;
+  if (const auto groups = args.value("collision-groups")) {
+    std::vector<int> list;
+    std::stringstream ss(*groups);
+    for (std::string item; std::getline(ss, item, ',');) {
+      std::size_t used = 0;
+      int g = 0;
+      try {
+        g = std::stoi(item, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (item.empty() || used != item.size()) throw UsageError("--collision-groups: '" + item + "' is not a whole number");
+      list.push_back(g);
+    }
+    options.mjcf_collision_groups = list;
+  }
   return options;
 }
 

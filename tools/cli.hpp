@@ -61,9 +61,11 @@ const std::vector<Command>& commands();
 ParsedArgs parseArgs(const Command& command, const std::vector<std::string>& argv);
 void printHelp(const Command& command, std::ostream& out);
 
-/// Options of every command that reads a model: --package-path, --strict-inertia, --srdf.
+/// Options of every command that reads a model: --package-path, --strict-inertia, --srdf,
+/// --collision-groups (MJCF).
 std::vector<OptionSpec> modelOptions();
-/// The LoadOptions those options select (UsageError for an empty --package-path).
+/// The LoadOptions those options select (UsageError for an empty --package-path or a
+/// --collision-groups item that is not a whole number).
 LoadOptions loadOptions(const ParsedArgs& args);
 
 /// Options shared by commands that take a configuration (modelOptions() included).

@@ -21,7 +21,8 @@ int runInfo(const ParsedArgs& args, std::ostream& out) {
   for (const VolumePair& p : model.checked_pairs)
     adjacent_checked += adjacent.count(std::minmax(model.volumes[p.a].link, model.volumes[p.b].link));
   const std::string exclusions_from =
-      model.sources.srdf.empty() ? "rigid-body adjacency (no SRDF)" : "SRDF + parent-child adjacency";
+      !model.sources.mjcf.empty() ? (model.sources.srdf.empty() ? "MJCF contact filters" : "MJCF contact filters + SRDF")
+      : model.sources.srdf.empty() ? "rigid-body adjacency (no SRDF)" : "SRDF + parent-child adjacency";
   if (args.has("json")) {
     JsonWriter j(out);
     j.beginObject();
@@ -60,12 +61,21 @@ int runInfo(const ParsedArgs& args, std::ostream& out) {
       j.beginObject().field("subject", w.subject).field("kind", w.kind).field("message", w.message).endObject();
     j.endArray();
     j.key("files").beginObject().field("urdf", model.sources.urdf.string())
-        .field("srdf", model.sources.srdf.string()).field("ssv", model.sources.ssv.string()).endObject();
+        .field("srdf", model.sources.srdf.string()).field("ssv", model.sources.ssv.string());
+    if (!model.sources.mjcf.empty()) j.field("mjcf", model.sources.mjcf.string());
+    j.endObject();
+    j.field("format", model.sources.mjcf.empty() ? "urdf" : "mjcf");
+    j.key("notes").beginArray();
+    for (const auto& n : model.notes) j.value(n);
+    j.endArray().key("ignored").beginArray();
+    for (const auto& n : model.ignored) j.value(n);
+    j.endArray();
     j.endObject();
     out << "\n";
     return 0;
   }
-  out << "model        " << model.name << "  (" << model.sources.urdf.string() << ")\n";
+  const auto& file = model.sources.mjcf.empty() ? model.sources.urdf : model.sources.mjcf;
+  out << "model        " << model.name << "  (" << file.string() << ")\n";
   out << "dof          " << model.dof() << "  (torque " << model.dofTorque() << ", position " << model.dofPosition() << ")\n";
   out << "links        " << model.kinematics.links.size() << ", mass " << std::fixed << std::setprecision(3)
       << model.totalMass() << " kg\n";
@@ -85,6 +95,9 @@ int runInfo(const ParsedArgs& args, std::ostream& out) {
     out << "  " << std::setw(3) << i << "  " << std::left << std::setw(28) << joint.name << std::setw(10)
         << toString(joint.type) << toString(joint.mode) << std::right << (joint.mimics ? "  (mimics " + *joint.mimics + ", treated as independent)" : "") << "\n";
   }
+  for (const auto& n : model.notes) out << "note: " << n << "\n";
+  if (!model.ignored.empty())
+    out << model.ignored.size() << " kinds of elements and attributes not read (sca info --json: ignored)\n";
   return 0;
 }
 
@@ -99,14 +112,15 @@ const Registrar kInfo{Command{
     "what a model holds: DoF by control mode, joints in q order, volumes, pairs, mass",
     {"MODEL"},
     infoOptions(),
-    "MODEL is a model directory (holding <name>.urdf, optionally <name>.srdf and <name>.ssv.yaml)\n"
-    "or a .urdf file whose siblings are found the same way.\n"
+    "MODEL is a model directory (holding <name>.urdf or <name>.xml (MJCF), optionally <name>.srdf\n"
+    "and <name>.ssv.yaml) or a .urdf or .xml file whose siblings are found the same way.\n"
     "Pairs of adjacent links are not checked (reason Adjacent): parent and child links (also with an SRDF),\n"
     "and without an SRDF links joined by fixed joints count as one rigid body (see sca exclusions --help).\n"
+    "MJCF models use MuJoCo's contact filters instead (README.md, MJCF models).\n"
     "JSON keys: name, dof, dof_torque, dof_position, joints, links, volumes, points, checked_pairs,\n"
     "excluded_pairs {total, by_reason, from, adjacent_checked}, mass_kg, configurations, volume_details\n"
     "[{name, link, radius, points, source (ssv, urdf:<shape>, fit:<mesh>), mesh}], warnings [{subject, kind,\n"
-    "message}], files.",
+    "message}], files, format, notes, ignored.",
     runInfo}};
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,15 +28,20 @@ struct LoadOptions {
   std::uint32_t fit_seed = 1;       ///< seed of the fit's randomized moves (deterministic)
   /// The SRDF to read instead of the one found beside the URDF (or in ../srdf/).
   std::filesystem::path srdf;
+  /// MJCF: the geom groups that are collision geometry, overriding the SSV file's
+  /// `collision_groups` and the contype/conaffinity selection (README.md, "MJCF models").
+  std::optional<std::vector<int>> mjcf_collision_groups;
 };
 
-/// Load a model from a directory holding <name>.urdf and optionally <name>.srdf and
-/// <name>.ssv.yaml, or from a path to a .urdf file whose siblings are found the same way
-/// (<stem>.srdf, <stem>.ssv.yaml). Links without an SSV entry get volumes from their URDF
+/// Load a model from a directory holding <name>.urdf (or <name>.xml, MJCF) and optionally
+/// <name>.srdf and <name>.ssv.yaml, or from a path to a .urdf or .xml file whose siblings are
+/// found the same way (<stem>.srdf, <stem>.ssv.yaml). Links without an SSV entry get volumes from their URDF
 /// collision geometry (README.md, "Model format").
 /// Excluded pairs: volumes on the same link; adjacent links (reason "Adjacent", adjacentLinkPairs
 /// in exclusions.hpp): without an SRDF Adjacency::kRigidBodies, with one its disable_collisions
 /// (their reasons first) and Adjacency::kLinks, the parent-child rule MoveIt's SRDFs list.
+/// MJCF: MuJoCo's own contact filters instead (README.md, "MJCF models"), plus the SRDF's
+/// disable_collisions where there is one.
 /// @throws ModelError naming the file, the element or line, and the problem.
 Model loadModel(const std::filesystem::path& model_path, const LoadOptions& options = {});
 
