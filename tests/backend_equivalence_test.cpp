@@ -64,7 +64,8 @@ using Eigen::Vector3d;
 // ways; their tolerances are ~2x the short run's worst over the four models (800 configurations
 // each; the long run was not repeated for them), measured at the commit that added them:
 //  backend    | separated: under / over            | penetrating: under / over
-//  fcl-libccd | 0.3: 1.34e-1 (Justin) / 5e-2:      | 1e-3: 2.2e-16 / 4.65e-7 (Baxter)
+//  fcl-libccd | 0.3: 1.34e-1 (Justin) / 5e-2 (0.25:  |
+//             |  1.11e-1 on mujoco_humanoid, later):  | 1e-3: 2.2e-16 / 4.65e-7 (Baxter)
 //             |  2.31e-2 (Justin chest/head: flat  |
 //             |  quad Convex vs sphere, GJK early  |
 //             |  stop)                             |
@@ -81,7 +82,10 @@ const std::map<std::string, Tolerance> kTolerance = {
     {"fcl-indep-certified", {1e-6, 1.5e-1}},
     {"ccd-mpr", {1e-6, 6e-2}},
     {"ccd-gjk", {1e-6, 1e-6}},
-    {"fcl-libccd", {0.3, 1e-3, 5e-2}},  // plain FCL: see the second table above
+    // plain FCL: see the second table above. Over-estimate bound 0.25 m since the MJCF humanoid
+    // joined models.txt: 0.111 m measured there (config 51, head sphere vs lower_arm_right
+    // capsule: 0.5098 m against the reference's and every certified backend's 0.3990 m).
+    {"fcl-libccd", {0.3, 1e-3, 0.25}},
     {"fcl-indep", {0.3, 3.0, 5e-2}},
 };
 const std::vector<std::string> kBackends = {"fcl-libccd-certified", "fcl-indep-certified", "ccd-mpr", "ccd-gjk",

@@ -147,7 +147,13 @@ TEST_P(DistanceEquivalence, MatchesReferenceOnSeededConfigurations) {
       // Two valid witness pairs of (nearly) parallel segments ~1 m apart may differ in direction
       // by ~(point tolerance) / d' (Baxter long run: 7.6e-9): their own, looser bound, reported apart.
       Worst& w = worst()[GetParam() + " " + type + (non_unique ? " non-unique" : "")];
-      const double direction_tol = non_unique ? 1e-7 : tol.direction;
+      double direction_tol = non_unique ? 1e-7 : tol.direction;
+      // e = (p_b - p_a) / d' for separated cores: witness points that agree within the point
+      // tolerance imply directions within 2 * point tolerance / d', which exceeds the direction
+      // bound where the cores are close (iCub's fitted hips, d' ~ 2-5 cm: 4.1e-7 measured).
+      const double d_core = r.distance + model.volumes[vp.a].radius + model.volumes[vp.b].radius;
+      if (r.status == DistanceStatus::kSeparated && d_core > 0.0)
+        direction_tol = std::max(direction_tol, 2.0 * tol.point_m / d_core);
       w.distance = std::max(w.distance, e_d);
       w.point = std::max(w.point, e_p);
       w.direction = std::max(w.direction, e_e);
