@@ -423,7 +423,6 @@ TEST_P(BundledModelPipeline, SameOutputsOnTheStandardWorkload) {
   std::normal_distribution<double> speed(0.0, 0.3);
   int failures = 0;
   const std::vector<Eigen::VectorXd> qs = standardWorkload(model, {200, 0.5, 2011});
-  const auto dynamics = makeDynamicsBackend("reference", model);
   for (std::size_t k = 0; k < qs.size() && failures < 20; ++k) {
     const Eigen::VectorXd qd = Eigen::VectorXd::NullaryExpr(model.dof(), [&] { return speed(rng); });
     const CycleInput in{qs[k], qd};
