@@ -11,6 +11,7 @@
 #include "io/loaders.hpp"
 #include "sca/dynamics.hpp"
 #include "sca/errors.hpp"
+#include "sca/kinematics.hpp"
 #include "sca/mesh.hpp"
 #include "sca/model_io.hpp"
 #include "support/test_support.hpp"
@@ -82,9 +83,11 @@ TEST(Inertia, IcubRepairedInertiasAreValidAndSimbodyAgreesOnPositiveDefiniteM) {
   for (int trial = 0; trial < 5; ++trial) {
     const Eigen::VectorXd q = trial == 0 ? Eigen::VectorXd::Zero(m.dof()) : test::randomConfiguration(m, rng);
     Eigen::MatrixXd M_ref(m.dof(), m.dof()), M_sim(m.dof(), m.dof());
-    reference->setConfiguration(q);
+    std::vector<Eigen::Isometry3d> X_WL(m.kinematics.links.size());
+    computeLinkPoses(m, q, X_WL);
+    reference->setConfiguration(q, X_WL);
     reference->massMatrix(M_ref);
-    simbody->setConfiguration(q);
+    simbody->setConfiguration(q, X_WL);
     simbody->massMatrix(M_sim);
     EXPECT_LE((M_ref - M_sim).cwiseAbs().maxCoeff(), 1e-9 * M_ref.cwiseAbs().maxCoeff()) << "trial " << trial;
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(M_ref);
