@@ -47,11 +47,7 @@ PipelineOptions resolveOptions(const PipelineOptions& options) {
     return std::string("reference");
   };
   if (resolved.distance_backend.empty()) resolved.distance_backend = own(distanceBackends());
-  // Dynamics default to "reference" for every implementation for now: with the "optimized"
-  // dynamics (rounding-level different M, 1.7e-15) the coupled-reflected-mass pipeline
-  // equivalence at 1e-6 fails on Justin's trajectory (damping 1.9e-6 relative at step 83, an
-  // ill-conditioned coupled pair). Choose "optimized" by name; issue 11 keeps this open.
-  if (resolved.dynamics_backend.empty()) resolved.dynamics_backend = "reference";
+  if (resolved.dynamics_backend.empty()) resolved.dynamics_backend = own(dynamicsBackends());
   return resolved;
 }
 
