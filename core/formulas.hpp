@@ -67,15 +67,21 @@ bool doubleDiagonalizationDamping(const Eigen::Ref<const Eigen::MatrixXd>& M,
                                   const Eigen::Ref<const Eigen::VectorXd>& zeta,
                                   Eigen::Ref<Eigen::MatrixXd> D);
 
+/// Relative-mode mass of a pair, m_rel = 1 / (w^T M_d^-1 w) with w = [1, -1]^T, given
+/// w^T M_d^-1 w = (J_j - J_i) M^-1 (J_j - J_i)^T itself (the coupled variant, from the difference
+/// of the solves: see PairMotion::inv_mass_rel). +infinity when it is not positive.
+inline double relativeModeMass(double w_Minv_w) {
+  if (!(w_Minv_w > 0.0)) return std::numeric_limits<double>::infinity();
+  return 1.0 / w_Minv_w;
+}
+
 /// Relative-mode mass of a pair, m_rel = 1 / (w^T M_d^-1 w) with w = [1, -1]^T, from the entries
 /// of the 2x2 inverse reflected mass M_d^-1 = [[a, b], [b, c]] = [J_i; J_j] M^-1 [J_i; J_j]^T.
 /// Diagonal (17): b = 0, so m_rel = 1/(1/M_d,i + 1/M_d,j). An immovable point (J = 0, e.g. on the
 /// floor) has a = 0: M_d = infinity and m_rel is the other point's mass. Returns +infinity when
 /// the relative mode cannot move at all (w^T M_d^-1 w <= 0).
 inline double relativeModeMass(double inv_mass_a, double inv_mass_b, double inv_mass_ab = 0.0) {
-  const double w_Minv_w = inv_mass_a + inv_mass_b - 2.0 * inv_mass_ab;  // w^T M_d^-1 w
-  if (!(w_Minv_w > 0.0)) return std::numeric_limits<double>::infinity();
-  return 1.0 / w_Minv_w;
+  return relativeModeMass(inv_mass_a + inv_mass_b - 2.0 * inv_mass_ab);  // w^T M_d^-1 w
 }
 
 /// Closed form of (28) for the rank-one stiffness K* = k w w^T (27) of the system (26) linearized

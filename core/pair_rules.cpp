@@ -19,8 +19,8 @@ double evaluatePair(const AvoidanceParameters& p, const FieldParameters& field, 
   // relative mode cannot move (d independent of q up to round-off, e.g. two points rigidly
   // connected along e); treated as immovable, no damping (its joint-space damping
   // c (J_j - J_i)^T (J_j - J_i) would be ~|J_j - J_i| -> 0 anyway).
-  const double inv_m_ab = keepsCoupling(p, inv_m_a, inv_m_b) ? motion.inv_mass_ab : 0.0;
-  double m_rel = relativeModeMass(inv_m_a, inv_m_b, inv_m_ab);
+  double m_rel = keepsCoupling(p, inv_m_a, inv_m_b) ? relativeModeMass(motion.inv_mass_rel)
+                                                     : relativeModeMass(inv_m_a, inv_m_b);
   if (m_rel * kImmovableInverseMass > 1.0) m_rel = std::numeric_limits<double>::infinity();
 
   // (33)-(36) and the overshoot model, then the reconstructed (37).

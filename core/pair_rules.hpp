@@ -50,7 +50,13 @@ struct PairMotion {
   double d_dot_a = 0.0, d_dot_b = 0.0;  ///< e^T x_dot_i, e^T x_dot_j (23) [m/s]
   double inv_mass_a = 0.0;   ///< movableInverseMass(J_i M^-1 J_i^T) (25) [1/kg]
   double inv_mass_b = 0.0;   ///< same for x_j
-  double inv_mass_ab = 0.0;  ///< J_i M^-1 J_j^T where keepsCoupling(), else 0 [1/kg]
+  /// w^T M_d^-1 w = (J_j - J_i) M^-1 (J_j - J_i)^T, the relative mode's inverse mass of the
+  /// coupled variant, where keepsCoupling(), else unused [1/kg]. Computed from the difference
+  /// y_j - y_i of the triangular solves (y = L^-1 J^T, or L^-T J^T for M = L^T L), never as
+  /// a + b - 2 J_i M^-1 J_j^T: for two points that move almost alike that sum cancels and
+  /// amplifies the rounding of a and b by (a + b) / w^T M_d^-1 w (measured 1e9 on Justin);
+  /// from the difference the amplification is only its square root.
+  double inv_mass_rel = 0.0;
 };
 
 /// Fills r (after beginPairReport) from the pair's field and motion, so that the pair's

@@ -33,10 +33,10 @@ namespace {
 // Tolerances, relative to max(1, |reference value|) per quantity: the optimized pipeline factors
 // M = L^T L (tree-sparse) instead of L L^T and sums e^T J_x q_dot over the support path only, so
 // inverse masses and everything after them differ by rounding (measured worst ~1e-13, printed).
+// The coupled variant of (17) is held to the same bound: its relative-mode mass comes from the
+// difference of the solves (PairMotion::inv_mass_rel), so the cancellation that a + b - 2 c
+// suffered for two points close together on one chain (1.9e-6 at 1e6 N s/m) is gone (8e-11).
 constexpr double kRelTol = 1e-9;
-// Coupled variant of (17): m_rel = 1 / (a + b - 2 c) cancels for two points close together on one
-// chain (damping up to ~1e6 N s/m), amplifying rounding by (a + b) / (a + b - 2 c). Measured 6.5e-8.
-constexpr double kRelTolCoupledDamping = 1e-6;
 
 const Model& justin() {
   static const Model model = loadModel(test::modelsDir() / "justin");
@@ -98,8 +98,7 @@ Comparison compare(const Model& model, const CycleOutput& r, const CycleOutput& 
     const double e = rel(ref, opt);
     double& w = worst()[tag + " " + quantity];
     w = std::max(w, e);
-    const double tol = (quantity == "damping" && tag.rfind("coupled", 0) == 0) ? kRelTolCoupledDamping : kRelTol;
-    if (!(e <= tol) || !std::isfinite(opt)) {
+    if (!(e <= kRelTol) || !std::isfinite(opt)) {
       ++failures;
       ADD_FAILURE() << what << ": " << quantity << " ref " << ref << " opt " << opt;
     }
@@ -267,12 +266,6 @@ TEST_P(PipelineEquivalence, SameOutputsAlongATrajectory) {
   PipelineOptions opt_options;
   opt_options.implementation = "optimized";
   opt_options.distance_backend = c.distance_backend;
-  // Coupled (17) along the trajectory: with the optimized one-pass dynamics (M within 1.7e-15 of
-  // the reference's) the cancelling m_rel of one pair at step 83 amplifies that rounding to 1.9e-6
-  // relative damping (3,952,372 vs 3,952,364 N s/m), beyond kRelTolCoupledDamping. Until that
-  // bound scales with the cancellation (open, issue 11), this case runs the optimized pipeline on
-  // the reference dynamics; the uncoupled cases and the workload cases keep its own dynamics.
-  if (c.coupled) opt_options.dynamics_backend = "reference";
   const auto reference = makePipeline(model);
   const auto optimized = makePipeline(model, opt_options);
   CycleOutput out_r = reference->makeOutput(), out_o = optimized->makeOutput();

@@ -95,7 +95,7 @@ TEST(PairRules, ImmovablePointsAndTheCoupledVariant) {
   PairMotion m;
   m.inv_mass_a = 0.0;  // on a link without DoF
   m.inv_mass_b = 0.5;
-  m.inv_mass_ab = 0.2;  // ignored: not the coupled variant, and a is immovable anyway
+  m.inv_mass_rel = 0.2;  // ignored: not the coupled variant, and a is immovable anyway
   PairReport r = reportAt(0.1);
   evaluatePair(p, field, m, r);
   EXPECT_EQ(r.reflected_mass_a, 0.0);  // 0 stands for infinity
@@ -104,13 +104,15 @@ TEST(PairRules, ImmovablePointsAndTheCoupledVariant) {
   EXPECT_FALSE(keepsCoupling(p, 0.0, 0.5));
   EXPECT_TRUE(keepsCoupling(p, 0.4, 0.5));
   m.inv_mass_a = 0.4;
+  // The coupled variant takes w^T M_d^-1 w as given (here a + b - 2 c with c = 0.2), not a + b.
+  m.inv_mass_rel = 0.4 + 0.5 - 2.0 * 0.2;
   PairReport coupled = reportAt(0.1);
   evaluatePair(p, field, m, coupled);
-  const double m_rel = 1.0 / (0.4 + 0.5 - 2.0 * 0.2);  // w^T M_d^-1 w with the coupling
+  const double m_rel = 1.0 / m.inv_mass_rel;
   EXPECT_NEAR(coupled.damping, 2.0 * 0.7 * std::sqrt(localStiffness(0.1, field) * m_rel), 1e-12);
   // A relative mode that cannot move (m_rel > 1e12 kg) gets no damping.
   m.inv_mass_a = m.inv_mass_b = 0.5;
-  m.inv_mass_ab = 0.5 - 1e-14;
+  m.inv_mass_rel = 2e-14;
   PairReport rigid = reportAt(0.1);
   evaluatePair(p, field, m, rigid);
   EXPECT_EQ(rigid.damping, 0.0);

@@ -93,8 +93,9 @@ core::PairMotion OptimizedPipeline::pairMotion(const ContactPair& c, const Vecto
   // (24), (25) through the tree-sparse factor; the core's immovable-point rule.
   m.inv_mass_a = core::movableInverseMass(tree_.inverseMass(c.link_a, J_a_, x_a_));
   m.inv_mass_b = core::movableInverseMass(tree_.inverseMass(c.link_b, J_b_, x_b_));
-  if (core::keepsCoupling(model_.params, m.inv_mass_a, m.inv_mass_b))
-    for (const std::int32_t* q = pathBegin(c.link_a); q != pathEnd(c.link_a); ++q) m.inv_mass_ab += x_a_[*q] * x_b_[*q];
+  // Coupled variant: |x_b - x_a|^2 over every DoF (both are zero off their paths), from the
+  // difference, as PairMotion::inv_mass_rel asks.
+  if (core::keepsCoupling(model_.params, m.inv_mass_a, m.inv_mass_b)) m.inv_mass_rel = (x_b_ - x_a_).squaredNorm();
   return m;
 }
 

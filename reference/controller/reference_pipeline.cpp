@@ -69,7 +69,7 @@ core::PairMotion ReferencePipeline::pairMotion(const ContactPair& c, const Vecto
   m.d_dot_b = J_b_.dot(qd);
   // (24), (25): inverse reflected masses J M^-1 J^T through the Cholesky factor, never an explicit
   // inverse: with M = L L^T and y = L^-1 J^T (one triangular solve), J M^-1 J^T = y^T y and the
-  // coupling J_i M^-1 J_j^T = y_i^T y_j. A point on a link without DoF (J = 0) gives 0:
+  // relative mode (J_j - J_i) M^-1 (J_j - J_i)^T = |y_j - y_i|^2. A point on a link without DoF (J = 0) gives 0:
   // M_d = infinity, immovable (and so does round-off, core::movableInverseMass).
   Linv_J_a_ = J_a_;
   llt_.matrixL().solveInPlace(Linv_J_a_);
@@ -77,7 +77,10 @@ core::PairMotion ReferencePipeline::pairMotion(const ContactPair& c, const Vecto
   llt_.matrixL().solveInPlace(Linv_J_b_);
   m.inv_mass_a = core::movableInverseMass(Linv_J_a_.squaredNorm());
   m.inv_mass_b = core::movableInverseMass(Linv_J_b_.squaredNorm());
-  if (core::keepsCoupling(model_.params, m.inv_mass_a, m.inv_mass_b)) m.inv_mass_ab = Linv_J_a_.dot(Linv_J_b_);
+  // Coupled variant: (J_j - J_i) M^-1 (J_j - J_i)^T = |y_j - y_i|^2, from the difference
+  // (PairMotion::inv_mass_rel says why not a + b - 2 y_i^T y_j).
+  if (core::keepsCoupling(model_.params, m.inv_mass_a, m.inv_mass_b))
+    m.inv_mass_rel = (Linv_J_b_ - Linv_J_a_).squaredNorm();
   return m;
 }
 
