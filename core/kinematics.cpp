@@ -1,6 +1,8 @@
 // Forward kinematics (2), shared by every implementation: one depth-first pass over the tree.
 #include "sca/kinematics.hpp"
 
+#include <cmath>
+
 namespace sca {
 
 Eigen::Isometry3d jointMotion(const Joint& joint, double q) {
@@ -13,14 +15,67 @@ Eigen::Isometry3d jointMotion(const Joint& joint, double q) {
   return X_JL;
 }
 
+namespace {
+
+/// The coordinate axis (0, 1, 2) that `axis` is, exactly, up to sign (sign in *sign); -1 otherwise.
+int coordinateAxis(const Eigen::Vector3d& axis, double* sign) {
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3, k = (i + 2) % 3;
+    if (axis[j] == 0.0 && axis[k] == 0.0 && (axis[i] == 1.0 || axis[i] == -1.0)) {
+      *sign = axis[i];
+      return i;
+    }
+  }
+  return -1;
+}
+
+/// R * Rot(axis, q) for a revolute joint, R = the joint frame's orientation in W. About a
+/// coordinate axis e_i (most joints of real models) only two columns mix: with c = cos q,
+/// s = +-sin q, column j = c r_j + s r_k and column k = c r_k - s r_j for (i, j, k) cyclic, the
+/// product with Rot's zero entries left out (12 multiplications instead of 27). Otherwise the
+/// full product with Eigen's angle-axis matrix.
+void rotateAbout(const Joint& joint, double q, const Eigen::Matrix3d& R,
+                 Eigen::Ref<Eigen::Matrix3d, 0, Eigen::OuterStride<>> out) {
+  double sign = 1.0;
+  const int i = coordinateAxis(joint.axis_J, &sign);
+  if (i < 0) {
+    out.noalias() = R * Eigen::AngleAxisd(q, joint.axis_J).toRotationMatrix();
+    return;
+  }
+  const int j = (i + 1) % 3, k = (i + 2) % 3;
+  const double c = std::cos(q), s = sign * std::sin(q);
+  out.col(i) = R.col(i);
+  out.col(j) = c * R.col(j) + s * R.col(k);
+  out.col(k) = c * R.col(k) - s * R.col(j);
+}
+
+}  // namespace
+
 void computeLinkPoses(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q,
                       std::span<Eigen::Isometry3d> X_WL) {
   const Kinematics& k = model.kinematics;
   X_WL[0].setIdentity();
   // Depth-first order: the parent link's pose is always computed before its child's.
+  // X_WL = X_WP X_PJ motion(q), written out: the joint frame X_WJ = X_WP X_PJ, then a revolute
+  // joint turns its orientation (its origin stays), a prismatic one moves its origin along the
+  // axis, a fixed one is X_WJ itself (no product with the identity).
+  Eigen::Matrix3d R_WJ;
   for (const Joint& joint : k.joints) {
+    const Eigen::Isometry3d& X_WP = X_WL[joint.parent_link];
+    Eigen::Isometry3d& X = X_WL[joint.child_link];
+    R_WJ.noalias() = X_WP.linear() * joint.X_PJ.linear();
+    X.translation().noalias() = X_WP.linear() * joint.X_PJ.translation();
+    X.translation() += X_WP.translation();
     const double q_j = joint.q_index == kNoIndex ? 0.0 : q[joint.q_index];
-    X_WL[joint.child_link] = X_WL[joint.parent_link] * joint.X_PJ * jointMotion(joint, q_j);
+    switch (joint.type) {
+      case JointType::kRevolute: rotateAbout(joint, q_j, R_WJ, X.linear()); break;
+      case JointType::kPrismatic:
+        X.linear() = R_WJ;
+        X.translation().noalias() += q_j * (R_WJ * joint.axis_J);
+        break;
+      case JointType::kFixed: X.linear() = R_WJ; break;
+    }
+    X.makeAffine();  // the bottom row [0 0 0 1], whatever the caller's buffer held
   }
 }
 

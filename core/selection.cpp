@@ -10,6 +10,25 @@ namespace {
 // Strict order of candidates: by distance, ties by pair index.
 bool closer(double d_x, PairIndex x, double d_y, PairIndex y) { return d_x < d_y || (d_x == d_y && x < y); }
 
+// Step 5 for one chosen pair (c.pair set): its record and both points in both link frames.
+void fillContactPair(const Model& model, const PairDistance& d, std::span<const Eigen::Isometry3d> X_WL,
+                     ContactPair& c) {
+  c.world = d;
+  const VolumePair& vp = model.checked_pairs[c.pair];
+  c.volume_a = vp.a;
+  c.volume_b = vp.b;
+  c.link_a = model.volumes[vp.a].link;
+  c.link_b = model.volumes[vp.b].link;
+  // Both points in both link frames, p_L = R^T (p_W - t) with X_WL = (R, t), without forming
+  // the inverse pose; d_ij (13) is the same in either.
+  const Eigen::Isometry3d& X_WLa = X_WL[c.link_a];
+  const Eigen::Isometry3d& X_WLb = X_WL[c.link_b];
+  c.p_La_a.noalias() = X_WLa.linear().transpose() * (c.world.p_W_a - X_WLa.translation());  // (6)
+  c.p_La_b.noalias() = X_WLa.linear().transpose() * (c.world.p_W_b - X_WLa.translation());  // (7)
+  c.p_Lb_a.noalias() = X_WLb.linear().transpose() * (c.world.p_W_a - X_WLb.translation());  // (8)
+  c.p_Lb_b.noalias() = X_WLb.linear().transpose() * (c.world.p_W_b - X_WLb.translation());  // (9)
+}
+
 }  // namespace
 
 std::size_t selectClosestPairs(const Model& model, std::span<const PairDistance> all,
@@ -17,35 +36,39 @@ std::size_t selectClosestPairs(const Model& model, std::span<const PairDistance>
                                std::span<ContactPair> out) {
   const std::size_t n = std::min({n_p, all.size(), out.size()});
   if (n == 0) return 0;
-  // Bounded insertion into the sorted prefix out[0, count): O(N n_p), no storage beyond `out`.
+  // Bounded insertion of the keys (distance, pair) into the sorted prefix out[0, count): O(N n_p)
+  // at worst, no storage beyond `out`; only the keys move, the records are copied once at the end.
+  // The n-th key is kept in locals: most pairs fail the first comparison.
   std::size_t count = 0;
+  double last_d = 0.0;
+  PairIndex last_pair = 0;
   for (std::size_t k = 0; k < all.size(); ++k) {
     const auto pair = static_cast<PairIndex>(k);
     const double d = all[k].distance;
-    if (count == n && !closer(d, pair, out[n - 1].world.distance, out[n - 1].pair)) continue;
+    if (count == n && !closer(d, pair, last_d, last_pair)) continue;
     std::size_t slot = count < n ? count++ : n - 1;  // the last entry drops out when full
     while (slot > 0 && closer(d, pair, out[slot - 1].world.distance, out[slot - 1].pair)) {
       out[slot].pair = out[slot - 1].pair;
-      out[slot].world = out[slot - 1].world;
+      out[slot].world.distance = out[slot - 1].world.distance;
       --slot;
     }
     out[slot].pair = pair;
-    out[slot].world = all[k];
+    out[slot].world.distance = d;
+    last_d = out[count - 1].world.distance;
+    last_pair = out[count - 1].pair;
   }
+  // The keys hold the order; the records follow it.
+  for (std::size_t i = 0; i < n; ++i) fillContactPair(model, all[out[i].pair], X_WL, out[i]);
+  return n;
+}
+
+std::size_t fillContactPairs(const Model& model, std::span<const PairDistance> all,
+                             std::span<const PairIndex> order, std::span<const Eigen::Isometry3d> X_WL,
+                             std::span<ContactPair> out) {
+  const std::size_t n = std::min(order.size(), out.size());
   for (std::size_t i = 0; i < n; ++i) {
-    ContactPair& c = out[i];
-    const VolumePair& vp = model.checked_pairs[c.pair];
-    c.volume_a = vp.a;
-    c.volume_b = vp.b;
-    c.link_a = model.volumes[vp.a].link;
-    c.link_b = model.volumes[vp.b].link;
-    const Eigen::Isometry3d X_LaW = X_WL[c.link_a].inverse(Eigen::Isometry);
-    const Eigen::Isometry3d X_LbW = X_WL[c.link_b].inverse(Eigen::Isometry);
-    // Both points in both link frames; d_ij (13) is the same in either.
-    c.p_La_a = X_LaW * c.world.p_W_a;  // (6)
-    c.p_La_b = X_LaW * c.world.p_W_b;  // (7)
-    c.p_Lb_a = X_LbW * c.world.p_W_a;  // (8)
-    c.p_Lb_b = X_LbW * c.world.p_W_b;  // (9)
+    out[i].pair = order[i];
+    fillContactPair(model, all[order[i]], X_WL, out[i]);
   }
   return n;
 }

@@ -80,6 +80,26 @@ TEST_P(Culling, SameClosestPairsAsTheFullQuery) {
                           << sel_full[i].pair << " vs " << sel_culled[i].pair;
         failures += !same;
       }
+      // The backend's own order (what the optimized cycle uses instead of the scan): the same
+      // pairs in the same order, and fillContactPairs writes what selectClosestPairs writes.
+      const std::span<const PairIndex> order = culled.closestOrder();
+      if (n < pairs) {
+        ASSERT_EQ(order.size(), n) << "config " << c;
+        std::vector<ContactPair> filled(n);
+        ASSERT_EQ(fillContactPairs(model, all_culled, order, X_WL, filled), n);
+        for (std::size_t i = 0; i < n; ++i) {
+          const bool same = order[i] == sel_full[i].pair && filled[i].pair == sel_full[i].pair &&
+                            bitwiseEqual(filled[i].world, sel_full[i].world) &&
+                            filled[i].p_La_a == sel_culled[i].p_La_a && filled[i].p_Lb_b == sel_culled[i].p_Lb_b &&
+                            filled[i].p_La_b == sel_culled[i].p_La_b && filled[i].p_Lb_a == sel_culled[i].p_Lb_a &&
+                            filled[i].link_a == sel_culled[i].link_a && filled[i].volume_b == sel_culled[i].volume_b;
+          EXPECT_TRUE(same) << GetParam() << " n_p " << n_p << " config " << c << " rank " << i << ": order "
+                            << order[i] << " vs selection " << sel_full[i].pair;
+          failures += !same;
+        }
+      } else {
+        EXPECT_TRUE(order.empty()) << "nothing culled: the selection orders the pairs";
+      }
       for (std::size_t k = 0; k < pairs; ++k) {
         if (all_culled[k].status != DistanceStatus::kCulled) {
           const bool same = bitwiseEqual(all_full[k], all_culled[k]);

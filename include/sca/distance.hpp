@@ -76,6 +76,12 @@ class DistanceBackend {
     (void)n_p;
     computeDistances(X_WL, out);
   }
+  /// After computeClosestDistances: the indices of the min(n_p, pairs) closest pairs in the
+  /// selection's order (ascending distance, ties by pair index), exactly the pairs and order
+  /// selectClosestPairs finds in its `out`, when the backend has that order at hand from its
+  /// culling; empty otherwise. Lets a cycle skip the selection's scan over every pair
+  /// (fillContactPairs). Valid until the next query.
+  virtual std::span<const PairIndex> closestOrder() const { return {}; }
 };
 
 /// Create a distance backend for `model` by name ("reference", "fcl-libccd", ...).
@@ -89,5 +95,12 @@ std::vector<BackendInfo> distanceBackends();
 std::size_t selectClosestPairs(const Model& model, std::span<const PairDistance> all,
                                std::span<const Eigen::Isometry3d> X_WL, std::size_t n_p,
                                std::span<ContactPair> out);
+
+/// Step 5 for pairs already chosen (DistanceBackend::closestOrder): out[i] is pair order[i] of
+/// `all` with its contact points in both link frames (6)-(9), as selectClosestPairs writes it.
+/// Allocation-free. @return the number written, min(order.size(), out.size()).
+std::size_t fillContactPairs(const Model& model, std::span<const PairDistance> all,
+                             std::span<const PairIndex> order, std::span<const Eigen::Isometry3d> X_WL,
+                             std::span<ContactPair> out);
 
 }  // namespace sca

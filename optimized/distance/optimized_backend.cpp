@@ -84,18 +84,45 @@ OptimizedDistanceBackend::OptimizedDistanceBackend(const Model& model)
     centre_a_.push_back(centre[vp.a]);
     centre_b_.push_back(centre[vp.b]);
     reach_.push_back(reach[vp.a] + reach[vp.b] + kBoundMargin);
-    if (boxy(vp.a)) refinements_.push_back({static_cast<std::int32_t>(k), vp.a, vp.b});
-    if (boxy(vp.b)) refinements_.push_back({static_cast<std::int32_t>(k), vp.b, vp.a});
+    refine_.push_back({vp.a, vp.b, boxy(vp.a), boxy(vp.b)});
     if (rec.n_a == 1 && rec.n_b == 1) pp_.push_back(rec);
     else if ((rec.n_a == 1 && rec.n_b == 2) || (rec.n_a == 2 && rec.n_b == 1)) ps_.push_back(rec);
     else if (rec.n_a == 2 && rec.n_b == 2) ss_.push_back(rec);
     else hull_.push_back(rec);
   }
   bound_.assign(model.checked_pairs.size(), 0.0);
-  order_.resize(model.checked_pairs.size());
-  std::iota(order_.begin(), order_.end(), 0);
+  stamp_.assign(model.checked_pairs.size(), 0u);
   candidates_.reserve(model.checked_pairs.size());
   kept_.reserve(model.checked_pairs.size());
+  closest_.reserve(model.checked_pairs.size());
+}
+
+double OptimizedDistanceBackend::boxGap(VolumeIndex box_volume, VolumeIndex ball_volume, const double* poses) const {
+  // Distance from the ball volume's sphere to the box volume's box (in the box's link axes: the
+  // columns of its pose), minus the sphere's radius.
+  const VolumeBox& box = boxes_[box_volume];
+  const VolumeBox& ball = boxes_[ball_volume];
+  const double dx = x_W_[ball.centre] - x_W_[box.centre], dy = y_W_[ball.centre] - y_W_[box.centre],
+               dz = z_W_[ball.centre] - z_W_[box.centre];
+  const double* const X = poses + box.pose_offset;  // column-major rotation: axis i = X[4i .. 4i+2]
+  double outside2 = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const double along = std::abs(X[4 * i] * dx + X[4 * i + 1] * dy + X[4 * i + 2] * dz) - box.half[i];
+    outside2 += along > 0.0 ? along * along : 0.0;
+  }
+  return std::sqrt(outside2) - ball.reach - kBoundMargin;
+}
+
+void OptimizedDistanceBackend::refineBound(std::int32_t k, const double* poses) {
+  // Only a positive gap bounds the signed distance: a sphere reaching into the box says nothing
+  // about how deep the volumes may interpenetrate (the sphere bound covers that). The larger
+  // bound wins.
+  const Refinement& r = refine_[k];
+  for (int side = 0; side < 2; ++side) {
+    if ((side == 0 ? r.box_a : r.box_b) == 0) continue;
+    const double gap = side == 0 ? boxGap(r.a, r.b, poses) : boxGap(r.b, r.a, poses);
+    if (gap > 0.0 && gap > bound_[k]) bound_[k] = gap;
+  }
 }
 
 void OptimizedDistanceBackend::write(const PairRecord& p, const CoreResult& core, PairDistance& out) {
@@ -149,6 +176,7 @@ void OptimizedDistanceBackend::computeClosestDistances(std::span<const Eigen::Is
   if (n == count) {  // nothing to cull
     computeDistances(X_WL, out);
     last_exact_count_ = count;
+    closest_.clear();  // the selection orders them
     return;
   }
   const PointsSoA p_L{x_L_.data(), y_L_.data(), z_L_.data(), pose_offset_.data(), x_L_.size()};
@@ -163,44 +191,46 @@ void OptimizedDistanceBackend::computeClosestDistances(std::span<const Eigen::Is
     const double bound = std::sqrt(dx * dx + dy * dy + dz * dz) - reach_[k];
     bound_[k] = bound == bound ? bound : -std::numeric_limits<double>::infinity();
   }
-  // Refinement: distance from the other volume's sphere to this volume's box (in the box's link
-  // axes: the columns of its pose), minus the sphere's radius, when positive (the two are then
-  // apart by at least that gap); the larger bound wins.
   const double* const poses = X_WL.data()->data();
-  for (const BoxRefinement& r : refinements_) {
-    const VolumeBox& box = boxes_[r.box_volume];
-    const VolumeBox& ball = boxes_[r.ball_volume];
-    const double dx = x_W_[ball.centre] - x_W_[box.centre], dy = y_W_[ball.centre] - y_W_[box.centre],
-                 dz = z_W_[ball.centre] - z_W_[box.centre];
-    const double* const X = poses + box.pose_offset;  // column-major rotation: axis i = X[4i .. 4i+2]
-    double outside2 = 0.0;
-    for (int i = 0; i < 3; ++i) {
-      const double along = std::abs(X[4 * i] * dx + X[4 * i + 1] * dy + X[4 * i + 2] * dz) - box.half[i];
-      outside2 += along > 0.0 ? along * along : 0.0;
-    }
-    // Only a positive gap bounds the signed distance: a sphere reaching into the box says
-    // nothing about how deep the volumes may interpenetrate (the sphere bound covers that).
-    const double gap = std::sqrt(outside2) - ball.reach - kBoundMargin;
-    if (gap > 0.0 && gap > bound_[r.pair]) bound_[r.pair] = gap;
+  // Every pair is computed at most once per call: stamp_[k] == now once it is.
+  if (++stamp_now_ == 0) {  // wrapped (after 2^32 calls): start the stamps afresh
+    std::fill(stamp_.begin(), stamp_.end(), 0u);
+    stamp_now_ = 1;
   }
-  // Seed: the n pairs of smallest bound, exactly (order_ is last call's permutation: nearly
-  // partitioned already along a smooth motion).
-  const auto by_bound = [this](std::int32_t x, std::int32_t y) { return bound_[x] < bound_[y]; };
-  std::nth_element(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(n - 1), order_.end(), by_bound);
+  const std::uint32_t now = stamp_now_;
   const auto farther = [](const Kept& x, const Kept& y) {  // heap order: the selection's strict order
     return x.distance < y.distance || (x.distance == y.distance && x.pair < y.pair);
   };
-  kept_.clear();
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::int32_t k = order_[i];
+  std::size_t exact = 0;
+  const auto computeExactly = [&](std::int32_t k) {
     computePair(by_index_[k], out[k]);
+    stamp_[k] = now;
+    ++exact;
+  };
+  // Seed (temporal coherence): the last call's n closest pairs, exactly. Along a smooth motion
+  // they are (nearly) this call's n closest, so their largest distance D is (nearly) the n-th
+  // smallest distance at once; any n pairs give a valid D. Filled up in index order on the first
+  // call or when n grew.
+  kept_.clear();
+  for (const PairIndex k : closest_) {
+    if (kept_.size() == n) break;
+    computeExactly(k);
+    kept_.push_back({out[k].distance, k});
+  }
+  for (std::int32_t k = 0; kept_.size() < n; ++k) {
+    if (stamp_[k] == now) continue;
+    computeExactly(k);
     kept_.push_back({out[k].distance, k});
   }
   std::make_heap(kept_.begin(), kept_.end(), farther);
   // Candidates: bound <= D (the n-th smallest distance so far); the others are culled now.
   candidates_.clear();
-  for (std::size_t i = n; i < count; ++i) {
-    const std::int32_t k = order_[i];
+  // The box refinement is computed only where it can matter: for a pair the spheres do not
+  // already cull (most pairs are culled by their spheres alone).
+  for (std::size_t i = 0; i < count; ++i) {
+    const auto k = static_cast<std::int32_t>(i);
+    if (stamp_[k] == now) continue;
+    if (bound_[k] <= kept_.front().distance && refine_[k].box_a + refine_[k].box_b != 0) refineBound(k, poses);
     out[k].distance = bound_[k];
     out[k].status = DistanceStatus::kCulled;
     if (bound_[k] <= kept_.front().distance) candidates_.push_back(k);
@@ -210,13 +240,11 @@ void OptimizedDistanceBackend::computeClosestDistances(std::span<const Eigen::Is
   // distances are >= their bounds > it); they stay culled.
   const auto looser = [this](std::int32_t x, std::int32_t y) { return bound_[x] > bound_[y]; };
   std::make_heap(candidates_.begin(), candidates_.end(), looser);
-  std::size_t exact = n;
   for (auto end = candidates_.end(); end != candidates_.begin(); --end) {
     std::pop_heap(candidates_.begin(), end, looser);
     const std::int32_t k = *(end - 1);
     if (bound_[k] > kept_.front().distance) break;
-    computePair(by_index_[k], out[k]);
-    ++exact;
+    computeExactly(k);
     const Kept c{out[k].distance, k};
     if (farther(c, kept_.front())) {
       std::pop_heap(kept_.begin(), kept_.end(), farther);
@@ -224,6 +252,10 @@ void OptimizedDistanceBackend::computeClosestDistances(std::span<const Eigen::Is
       std::push_heap(kept_.begin(), kept_.end(), farther);
     }
   }
+  // The n closest in the selection's order (closestOrder), and the next call's seed.
+  std::sort_heap(kept_.begin(), kept_.end(), farther);
+  closest_.resize(n);  // capacity reserved for every pair: no allocation
+  for (std::size_t i = 0; i < n; ++i) closest_[i] = kept_[i].pair;
   last_exact_count_ = exact;
 }
 

@@ -14,8 +14,8 @@
 ///    in optimized/README.md).
 ///  - the "closest n_p" query culls exactly (computeClosestDistances): a bounding sphere per
 ///    volume (centre transformed with the points, in the same pass) gives every pair a certified
-///    lower bound, refined by link-axis boxes; the n_p pairs of smallest bound are computed
-///    first, their largest distance D caps the n_p-th smallest distance, and the remaining pairs
+///    lower bound, refined by link-axis boxes; the last call's n_p closest pairs are computed
+///    first (temporal coherence), their largest distance D caps the n_p-th smallest distance, and the remaining pairs
 ///    with bound <= D are computed best-first (increasing bound) until the next bound exceeds the
 ///    current n_p-th distance. Every pair not computed has distance >= bound > the n_p-th
 ///    distance: the n_p set is exactly the full query's (see tests/culling_test.cpp).
@@ -47,6 +47,7 @@ class OptimizedDistanceBackend final : public DistanceBackend {
                                std::span<PairDistance> out) override;
   /// Pairs computed exactly by the last computeClosestDistances (the others were culled).
   std::size_t lastExactCount() const { return last_exact_count_; }
+  std::span<const PairIndex> closestOrder() const override { return closest_; }
   /// Lower-bound margin [m]: covers the rounding of the bound and the exact queries' tolerance.
   static constexpr double kBoundMargin = 1e-9;
 
@@ -94,18 +95,26 @@ class OptimizedDistanceBackend final : public DistanceBackend {
     double reach;              ///< bounding-sphere radius R [m]
   };
   std::vector<VolumeBox> boxes_;
-  struct BoxRefinement {
-    std::int32_t pair;
-    std::int32_t box_volume, ball_volume;  ///< the volume whose box is used, the other
+  /// Per pair: its volumes and which of them is boxy enough for its box to refine the bound.
+  struct Refinement {
+    VolumeIndex a, b;
+    std::uint8_t box_a, box_b;
   };
-  std::vector<BoxRefinement> refinements_;  ///< per pair and boxy side: one entry
-  std::vector<std::int32_t> order_;       ///< pair indices, partitioned by bound each call
+  std::vector<Refinement> refine_;
+  /// Distance from the centre of ball_volume's bounding sphere to box_volume's box, minus the
+  /// sphere's radius and kBoundMargin: a lower bound of the pair's distance when positive. [m]
+  double boxGap(VolumeIndex box_volume, VolumeIndex ball_volume, const double* poses) const;
+  /// bound_[k] = max(bound_[k], the positive box gaps of pair k).
+  void refineBound(std::int32_t k, const double* poses);
+  std::vector<std::uint32_t> stamp_;      ///< per pair: stamp_now_ once computed exactly this call
+  std::uint32_t stamp_now_ = 0;
   std::vector<std::int32_t> candidates_;  ///< pairs whose bound does not exclude them
   struct Kept {
     double distance;
     std::int32_t pair;
   };
   std::vector<Kept> kept_;  ///< max-heap of the n_p closest so far, by (distance, pair)
+  std::vector<PairIndex> closest_;  ///< the last call's n_p closest in selection order (its seed)
   std::size_t last_exact_count_ = 0;
 
   TransformKernel transform_ = nullptr;

@@ -48,9 +48,13 @@ CycleMode OptimizedPipeline::step(const CycleInput& in, CycleOutput& out) {
   computeLinkPoses(model_, in.q, X_WL_);  // (2)
   if (worker_) worker_->start();
   else if (dynamics_ == nullptr) ownDynamics();
-  // Steps 2-5: the "closest n_p" query (exact culling where the backend can), the core's selection.
+  // Steps 2-5: the "closest n_p" query (exact culling where the backend can); the selection's
+  // order from the culling when the backend has it (no scan over every pair), else the core's.
   distance_->computeClosestDistances(X_WL_, n_p_, all_pairs_);  // (3)-(5)
-  out.n_pairs = selectClosestPairs(model_, all_pairs_, X_WL_, n_p_, std::span<ContactPair>(out.contacts.data(), n_p_));
+  const std::span<ContactPair> contacts(out.contacts.data(), n_p_);
+  const std::span<const PairIndex> order = distance_->closestOrder();
+  out.n_pairs = order.empty() ? selectClosestPairs(model_, all_pairs_, X_WL_, n_p_, contacts)
+                              : fillContactPairs(model_, all_pairs_, order, X_WL_, contacts);
   // Step 7: M (18), g (10); M = L^T L (tree-sparse).
   bool dynamics_ok = true;
   if (dynamics_ == nullptr) {
