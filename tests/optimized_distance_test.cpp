@@ -2,12 +2,14 @@
 // agree, and every pair type (sphere, capsule, zero-length capsule, flat quad, box) against the
 // reference on random and degenerate poses (coincident, collinear, coplanar, crossing), mirrored.
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "optimized/distance/bound_kernel.hpp"
 #include "optimized/distance/optimized_backend.hpp"
 #include "optimized/distance/transform_kernel.hpp"
 #include "sca/distance.hpp"
@@ -156,6 +158,37 @@ TEST(OptimizedDistance, TransformKernelsMatchEigenBitwise) {
     EXPECT_EQ(sx[i], vx[i]) << optimized::transformKernelName();
     EXPECT_EQ(sy[i], vy[i]);
     EXPECT_EQ(sz[i], vz[i]);
+  }
+}
+
+// The culling's sphere bounds: |c_b - c_a| - reach against Eigen, a NaN centre gives -inf (never
+// culled), and the AVX2 kernel equals the scalar one bitwise (same operations, IEEE sqrt), the
+// scalar tail included (103 pairs: 25 blocks of 4 and 3 more).
+TEST(OptimizedDistance, SphereBoundKernelsAgree) {
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  constexpr std::size_t points = 40, pairs = 103;
+  std::vector<double> x(points), y(points), z(points), reach(pairs);
+  for (std::size_t i = 0; i < points; ++i) x[i] = u(rng), y[i] = u(rng), z[i] = u(rng);
+  x[7] = std::nan("");
+  std::vector<std::int32_t> a(pairs), b(pairs);
+  std::uniform_int_distribution<std::int32_t> pick(0, points - 1);
+  for (std::size_t k = 0; k < pairs; ++k) a[k] = pick(rng), b[k] = pick(rng), reach[k] = 0.5 * (u(rng) + 1.0);
+  a[0] = 7;                 // a NaN centre in the vector part
+  b[pairs - 1] = 7;         // and in the scalar tail
+  const optimized::PairSpheres spheres{a.data(), b.data(), reach.data(), pairs};
+  std::vector<double> scalar(pairs), dispatched(pairs);
+  optimized::sphereBoundsScalar(spheres, x.data(), y.data(), z.data(), scalar.data());
+  optimized::selectBoundKernel()(spheres, x.data(), y.data(), z.data(), dispatched.data());
+  for (std::size_t k = 0; k < pairs; ++k) {
+    if (a[k] == 7 || b[k] == 7) {
+      EXPECT_EQ(scalar[k], -std::numeric_limits<double>::infinity()) << k;
+      EXPECT_EQ(dispatched[k], -std::numeric_limits<double>::infinity()) << k;
+      continue;
+    }
+    const double expected = (Vector3d(x[b[k]], y[b[k]], z[b[k]]) - Vector3d(x[a[k]], y[a[k]], z[a[k]])).norm() - reach[k];
+    EXPECT_NEAR(scalar[k], expected, 1e-15) << k;
+    EXPECT_EQ(dispatched[k], scalar[k]) << k;
   }
 }
 

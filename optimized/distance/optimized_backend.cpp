@@ -15,7 +15,10 @@ namespace sca::optimized {
 static_assert(sizeof(Eigen::Isometry3d) == 16 * sizeof(double), "Isometry3d stores a 4x4 column-major matrix");
 
 OptimizedDistanceBackend::OptimizedDistanceBackend(const Model& model)
-    : link_count_(model.kinematics.links.size()), transform_(selectTransformKernel()), gjk_(selectGjkKernel()) {
+    : link_count_(model.kinematics.links.size()),
+      transform_(selectTransformKernel()),
+      bounds_(selectBoundKernel()),
+      gjk_(selectGjkKernel()) {
   std::vector<std::int32_t> first(model.volumes.size());
   auto push = [&](const Eigen::Vector3d& p, std::int32_t link) {
     x_L_.push_back(p.x());
@@ -185,12 +188,8 @@ void OptimizedDistanceBackend::computeClosestDistances(std::span<const Eigen::Is
   // Certified lower bounds: d >= |c_a - c_b| - R_a - R_b, separated or penetrating (a hull inside
   // its sphere cannot penetrate deeper than the spheres overlap). NaN (never from finite poses)
   // becomes -inf: such a pair is always computed.
-  for (std::size_t k = 0; k < count; ++k) {
-    const std::int32_t a = centre_a_[k], b = centre_b_[k];
-    const double dx = x_W_[b] - x_W_[a], dy = y_W_[b] - y_W_[a], dz = z_W_[b] - z_W_[a];
-    const double bound = std::sqrt(dx * dx + dy * dy + dz * dz) - reach_[k];
-    bound_[k] = bound == bound ? bound : -std::numeric_limits<double>::infinity();
-  }
+  bounds_({centre_a_.data(), centre_b_.data(), reach_.data(), count}, x_W_.data(), y_W_.data(), z_W_.data(),
+          bound_.data());
   const double* const poses = X_WL.data()->data();
   // Every pair is computed at most once per call: stamp_[k] == now once it is.
   if (++stamp_now_ == 0) {  // wrapped (after 2^32 calls): start the stamps afresh

@@ -29,6 +29,7 @@
 #include <Eigen/Geometry>
 
 #include "core/epa.hpp"
+#include "optimized/distance/bound_kernel.hpp"
 #include "optimized/distance/ssv_query.hpp"
 #include "optimized/distance/transform_kernel.hpp"
 #include "sca/distance.hpp"
@@ -118,6 +119,7 @@ class OptimizedDistanceBackend final : public DistanceBackend {
   std::size_t last_exact_count_ = 0;
 
   TransformKernel transform_ = nullptr;
+  BoundKernel bounds_ = nullptr;
   GjkKernel gjk_ = nullptr;
   std::vector<Eigen::Vector3d> hull_a_, hull_b_;  ///< capacity: the largest volume's point count
   core::EpaWorkspace epa_;
