@@ -65,6 +65,19 @@ sca_layout_forbidden(layout_core_cannot_include_optimized sca_core core_includes
                      optimized/distance/ssv_query.hpp)
 sca_layout_forbidden(layout_tools_cannot_include_core sca_cli tools_includes_core.cpp core/cycle_frame.hpp)
 sca_layout_forbidden(layout_sim_cannot_include_core sca_sim sim_includes_core.cpp core/formulas.hpp)
+sca_layout_forbidden(layout_simbody_adapter_cannot_include_simtk sca_simbody simbody_adapter_includes_simtk.cpp
+                     backends/simbody/simtk_headers.hpp)
+# Simbody's headers are reached only through simtk_headers.hpp, which refuses -DNDEBUG and C++20.
+sca_layout_probe(layout_simbody_headers_refuse_ndebug sca_simbody_simtk simtk_headers_guard.cpp)
+target_compile_definitions(layout_simbody_headers_refuse_ndebug PRIVATE NDEBUG)
+set_target_properties(layout_simbody_headers_refuse_ndebug PROPERTIES CXX_STANDARD 17)
+set_tests_properties(layout_simbody_headers_refuse_ndebug PROPERTIES
+                     PASS_REGULAR_EXPRESSION "must be compiled without NDEBUG")
+sca_layout_probe(layout_simbody_headers_refuse_cxx20 sca_simbody_simtk simtk_headers_guard.cpp)
+target_compile_options(layout_simbody_headers_refuse_cxx20 PRIVATE -UNDEBUG)
+set_target_properties(layout_simbody_headers_refuse_cxx20 PROPERTIES CXX_STANDARD 20)
+set_tests_properties(layout_simbody_headers_refuse_cxx20 PROPERTIES
+                     PASS_REGULAR_EXPRESSION "do not compile as C\\+\\+20")
 
 # The optimized part links no reference object code: no symbol its objects need is defined by
 # the reference part's objects (and likewise the other way round).

@@ -1,4 +1,5 @@
-# Simbody 3.7 dynamics backend. <Simbody.h> is included only by simtk_*.cpp here.
+# Simbody 3.7 dynamics backend. <Simbody.h> is included only through simtk_headers.hpp, which
+# checks the two build rules below with #error, and only sca_simbody_simtk sees that header.
 #
 # Two object libraries:
 #  - sca_simbody_simtk: the translation units that include Simbody's headers (simtk_*.cpp).
@@ -15,7 +16,8 @@ file(GLOB SCA_SIMBODY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cp
 list(REMOVE_ITEM SCA_SIMBODY_SOURCES ${SCA_SIMBODY_SIMTK_SOURCES})
 if(SCA_SIMBODY_SIMTK_SOURCES)
   sca_add_part(sca_simbody_simtk SOURCES ${SCA_SIMBODY_SIMTK_SOURCES} DEPS SimTKsimbody SimTKmath SimTKcommon
-    SEES backends/simbody/simtk_system.hpp backends/simbody/simtk_tree.hpp backends/simbody/simtk_simulator.hpp)
+    SEES backends/simbody/simtk_headers.hpp backends/simbody/simtk_system.hpp backends/simbody/simtk_tree.hpp
+         backends/simbody/simtk_simulator.hpp)
   target_include_directories(sca_simbody_simtk PRIVATE ${Simbody_INCLUDE_DIR})
   target_compile_options(sca_simbody_simtk PRIVATE -UNDEBUG)
   set_target_properties(sca_simbody_simtk PROPERTIES CXX_STANDARD 17)

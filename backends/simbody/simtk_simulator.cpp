@@ -2,22 +2,14 @@
 // tree (simtk_tree.hpp) with gravity, the controller's held torques, joint servos and brakes,
 // integrated by Simbody's RungeKuttaMersonIntegrator.
 //
-// Compiled as C++17 without NDEBUG (CMakeLists.txt beside this file, DESIGN.md "Pitfalls").
-#ifdef NDEBUG
-#error "Simbody's headers must be compiled without NDEBUG (Debian's Simbody is built without it)"
-#endif
-#if __cplusplus > 201703L
-#error "Simbody 3.7's headers do not compile as C++20; this file is built as C++17"
-#endif
-
+// Compiled as C++17 without NDEBUG (simtk_headers.hpp checks it; CMakeLists.txt beside this file).
 #include "backends/simbody/simtk_simulator.hpp"
-
-#include <Simbody.h>
 
 #include <algorithm>
 #include <exception>
 #include <string>
 
+#include "backends/simbody/simtk_headers.hpp"
 #include "backends/simbody/simtk_tree.hpp"
 
 namespace sca::simtk {

@@ -1,7 +1,7 @@
 // The Simbody 3.7 side of the "simbody" dynamics backend: a SimTK::MultibodySystem built from
 // sca's tree, queried for M(q) (18), g(q) (10), (32) and station Jacobians (19).
 //
-// Compiled as C++17 without NDEBUG (CMakeLists.txt beside this file, DESIGN.md "Pitfalls").
+// Compiled as C++17 without NDEBUG (simtk_headers.hpp checks it; CMakeLists.txt beside this file).
 //
 // Mapping sca -> Simbody:
 //  - link k -> one MobilizedBody whose body frame B is the link frame L; mass properties are
@@ -16,19 +16,12 @@
 //  - gravity -> Force::UniformGravity(gravity_W).
 // sca's q order is mapped to Simbody's QIndex / UIndex per mobilized body after realizeModel,
 // explicitly (never assumed from creation order).
-#ifdef NDEBUG
-#error "Simbody's headers must be compiled without NDEBUG (Debian's Simbody is built without it)"
-#endif
-#if __cplusplus > 201703L
-#error "Simbody 3.7's headers do not compile as C++20; this file is built as C++17"
-#endif
-
 #include "backends/simbody/simtk_system.hpp"
-#include "backends/simbody/simtk_tree.hpp"
-
-#include <Simbody.h>
 
 #include <stdexcept>
+
+#include "backends/simbody/simtk_headers.hpp"
+#include "backends/simbody/simtk_tree.hpp"
 
 namespace sca::simtk {
 namespace {

@@ -2,14 +2,9 @@
 // Internal to the Simbody backend, Simbody side only (included by simtk_*.cpp, compiled as C++17
 // without NDEBUG): sca's tree as Simbody mobilized bodies, shared by the dynamics backend
 // (simtk_system.cpp) and the forward-dynamics simulator (simtk_simulator.cpp).
-#ifdef NDEBUG
-#error "Simbody's headers must be compiled without NDEBUG (Debian's Simbody is built without it)"
-#endif
-
 #include <vector>
 
-#include <Simbody.h>
-
+#include "backends/simbody/simtk_headers.hpp"
 #include "backends/simbody/simtk_system.hpp"
 
 namespace sca::simtk {
