@@ -6,23 +6,10 @@ usage: growth_report.py GROWTH.json --md OUT.md --png OUT.png [--command "..."]
 Per series (GrowthDistance/<backend>, GrowthCycle/<implementation>): median CPU time per cycle
 against checked pairs, and the exponent of a least-squares fit cost ~ pairs^k in log-log.
 """
-import argparse
-import json
 import math
-import os
-import platform
 import re
 
-
-def cpu_model():
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
+import report_common
 
 
 def slope(points):
@@ -36,14 +23,8 @@ def slope(points):
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("json_file")
-    ap.add_argument("--md", required=True)
-    ap.add_argument("--png", required=True)
-    ap.add_argument("--command", default="")
-    args = ap.parse_args()
-    with open(args.json_file) as f:
-        data = json.load(f)
+    args = report_common.parse_args()
+    data = report_common.load_json(args.json_file)
     series = {}
     for b in data.get("benchmarks", []):
         is_median = b.get("run_type") == "aggregate" and b.get("aggregate_name") == "median"
@@ -85,17 +66,9 @@ def main():
         cells = [f"{ref[p] / by[p]:.2f}x" if p in by and p in ref else "–" for p in pairs]
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
     lines.append("")
-    lines.append(f"Machine: {cpu_model()}, {platform.system()} {platform.release()}, load average "
-                 f"{', '.join(f'{x:.2f}' for x in os.getloadavg())} at the end of the run.")
-    if args.command:
-        lines.append("")
-        lines.append(f"Command: `{args.command}`")
-    with open(args.md, "w") as f:
-        f.write("\n".join(lines) + "\n")
+    report_common.write_markdown(args, lines)
 
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = report_common.pyplot()
     fig, ax = plt.subplots(figsize=(8, 5.5))
     for name, pts in series.items():
         style = "-o" if name.startswith("GrowthDistance") else "--s"

@@ -1,35 +1,14 @@
 #!/usr/bin/env python3
 """results/latency.md and results/latency.png from latency_bench's JSON.
 
-usage: latency_report.py LATENCY.json --md OUT.md --png OUT.png [--command "..."] [--taskset "..."]
+usage: latency_report.py LATENCY.json --md OUT.md --png OUT.png [--command "..."]
 """
-import argparse
-import json
-import math
-import platform
-import subprocess
-
-
-def cpu_model():
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
+import report_common
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("json_file")
-    ap.add_argument("--md", required=True)
-    ap.add_argument("--png", required=True)
-    ap.add_argument("--command", default="")
-    args = ap.parse_args()
-    with open(args.json_file) as f:
-        data = json.load(f)
+    args = report_common.parse_args()
+    data = report_common.load_json(args.json_file)
     runs = data["runs"]
     ref = {r["flushed"]: r for r in runs if r["implementation"] == "reference"}
     us = lambda ns: f"{ns / 1000.0:.2f}"
@@ -46,17 +25,9 @@ def main():
         lines.append(f"| {r['implementation']} | {'flushed' if r['flushed'] else 'warm'} | {r['cycles']:,} | {us(r['p50_ns'])} | "
                      f"{us(r['p99_ns'])} | {us(r['p999_ns'])} | {us(r['max_ns'])} | {us(r['mean_ns'])} | {ratio} | {r['brakes']:,} |")
     lines.append("")
-    lines.append(f"Machine: {cpu_model()}, {platform.system()} {platform.release()}, load average "
-                 f"{', '.join(f'{x:.2f}' for x in __import__('os').getloadavg())} at the end of the run.")
-    if args.command:
-        lines.append("")
-        lines.append(f"Command: `{args.command}`")
-    with open(args.md, "w") as f:
-        f.write("\n".join(lines) + "\n")
+    report_common.write_markdown(args, lines)
 
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = report_common.pyplot()
     h = data["histogram"]
     lo, hi, bins = h["low_ns"], h["high_ns"], h["bins"]
     edges = [lo * (hi / lo) ** (k / bins) / 1000.0 for k in range(bins + 1)]
