@@ -2,6 +2,8 @@
 
 #include "sca/model_io.hpp"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -231,6 +233,26 @@ JsonWriter& JsonWriter::value(std::string_view v) {
   }
   out_ << '"';
   return *this;
+}
+
+ProgressBar::ProgressBar(std::string label) : label_(std::move(label)), tty_(isatty(STDERR_FILENO) == 1) {}
+
+void ProgressBar::update(std::size_t done, std::size_t total) {
+  if (!tty_) return;
+  const auto now = Clock::now();
+  if (now - start_ < std::chrono::seconds(1) || (done < total && now - last_ < std::chrono::milliseconds(100))) return;
+  last_ = now;
+  drawn_ = true;
+  constexpr int kWidth = 40;
+  const int filled = total ? static_cast<int>(kWidth * done / total) : kWidth;
+  std::fprintf(stderr, "\r%s [%.*s%*s] %zu/%zu", label_.c_str(), filled, "########################################",
+               kWidth - filled, "", done, total);
+  std::fflush(stderr);
+}
+
+void ProgressBar::finish() {
+  if (drawn_) std::fputc('\n', stderr);
+  drawn_ = false;
 }
 
 JsonWriter& JsonWriter::value(const Eigen::Ref<const Eigen::VectorXd>& v) {

@@ -2,6 +2,8 @@
 // The `sca` program's small framework: subcommands register themselves (one file each), parse
 // their arguments against a spec, and write JSON through JsonWriter.
 
+#include <chrono>
+#include <cstddef>
 #include <functional>
 #include <map>
 #include <optional>
@@ -75,6 +77,27 @@ std::vector<OptionSpec> configurationOptions();
 Eigen::VectorXd selectConfiguration(const Model& model, const ParsedArgs& args);
 /// Parse "v1,v2,..." into a vector of the expected size (UsageError naming `what` otherwise).
 Eigen::VectorXd parseVector(const std::string& text, std::int32_t expected_size, const std::string& what);
+
+/// A one-line progress bar on stderr, "\r<label> [####    ] done/total", for the progress callback
+/// of a long computation: drawn only when stderr is a terminal and the run has taken more than a
+/// second (so pipes, logs and tests stay clean), redrawn at most ten times a second.
+class ProgressBar {
+ public:
+  explicit ProgressBar(std::string label);
+  ProgressBar(const ProgressBar&) = delete;
+  ProgressBar& operator=(const ProgressBar&) = delete;
+  ~ProgressBar() { finish(); }
+  void update(std::size_t done, std::size_t total);
+  /// Ends the bar's line (before anything else is printed).
+  void finish();
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  std::string label_;
+  bool tty_;
+  bool drawn_ = false;
+  Clock::time_point start_ = Clock::now(), last_ = start_;
+};
 
 /// Minimal streaming JSON writer: commas and quoting handled; non-finite numbers become null.
 class JsonWriter {

@@ -1,12 +1,7 @@
 // sca exclusions MODEL [--samples N] [--seed S] [--never] [--margin M] [--out FILE.srdf]:
 // SRDF disable_collisions the way MoveIt's Setup Assistant computes its collision matrix.
-#include <unistd.h>
-
-#include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
-#include <iostream>
 #include <stdexcept>
 
 #include "sca/exclusions.hpp"
@@ -15,36 +10,6 @@
 
 namespace sca::cli {
 namespace {
-
-/// A one-line bar on stderr, drawn only when stderr is a terminal and the run has taken more
-/// than a second (so pipes, logs and tests stay clean); redrawn at most ten times a second.
-class ProgressBar {
- public:
-  void update(std::size_t done, std::size_t total) {
-    if (!tty_) return;
-    const auto now = Clock::now();
-    if (now - start_ < std::chrono::seconds(1) || (done < total && now - last_ < std::chrono::milliseconds(100))) return;
-    last_ = now;
-    drawn_ = true;
-    constexpr int kWidth = 40;
-    const int filled = total ? static_cast<int>(kWidth * done / total) : kWidth;
-    std::fprintf(stderr, "\rsampling [%.*s%*s] %zu/%zu", filled, "########################################",
-                 kWidth - filled, "", done, total);
-    std::fflush(stderr);
-  }
-  /// Ends the bar's line (before anything else is printed).
-  void finish() {
-    if (drawn_) std::fputc('\n', stderr);
-    drawn_ = false;
-  }
-  ~ProgressBar() { finish(); }
-
- private:
-  using Clock = std::chrono::steady_clock;
-  bool tty_ = isatty(STDERR_FILENO) == 1;
-  bool drawn_ = false;
-  Clock::time_point start_ = Clock::now(), last_ = start_;
-};
 
 std::uint64_t parseCount(const ParsedArgs& args, const std::string& name, std::uint64_t fallback) {
   const auto v = args.value(name);
@@ -71,7 +36,7 @@ int runExclusions(const ParsedArgs& args, std::ostream& out) {
     if (margin < 0.0) throw UsageError("--margin must be >= 0 (got " + *m + ")");
     options.contact_margin = margin;
   }
-  ProgressBar bar;
+  ProgressBar bar("sampling");
   options.progress = [&bar](std::size_t done, std::size_t total) { bar.update(done, total); };
   const ExclusionResult result = computeExclusions(model, options);
   bar.finish();

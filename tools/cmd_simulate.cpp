@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <optional>
 #include <sstream>
 
@@ -194,14 +193,6 @@ void printRunLine(std::ostream& out, const Model& model, const RunResult& r) {
       << "  RTF=" << formatNumber(r.real_time_factor) << " (CPU " << formatNumber(r.cpu_real_time_factor) << ")\n";
 }
 
-void progressBar(std::size_t done, std::size_t total) {
-  const int width = 40;
-  const int filled = total ? static_cast<int>(width * done / total) : width;
-  std::cerr << "\r[" << std::string(filled, '#') << std::string(width - filled, '.') << "] " << done << "/" << total
-            << std::flush;
-  if (done == total) std::cerr << "\n";
-}
-
 int runCampaignCommand(const ParsedArgs& args, std::ostream& out, const Model& model, const SimulationOptions& options,
                        const ThrowSpec& base, const std::optional<std::filesystem::path>& dir) {
   CampaignOptions c;
@@ -209,7 +200,10 @@ int runCampaignCommand(const ParsedArgs& args, std::ostream& out, const Model& m
   c.seed = parseCount(args, "seed", 1);
   c.base = base;
   if (auto v = args.value("implementation")) c.implementations = {*v};
-  const std::vector<CampaignRun> runs = runCampaign(model, c, options, progressBar);
+  ProgressBar bar("campaign");
+  const std::vector<CampaignRun> runs =
+      runCampaign(model, c, options, [&bar](std::size_t done, std::size_t total) { bar.update(done, total); });
+  bar.finish();
 
   // Minimum-distance histogram: 5 mm bins from -50 mm to d_start, outer bins open.
   const double bin = 0.005, lo = -0.05, hi = model.params.d_start;
@@ -392,7 +386,8 @@ const Registrar kRegistrar{Command{
      {"no-emergency", "", "switch the emergency logic (37) off"}},
     "Simbody forward dynamics of MODEL with every joint locked except the left arm, the controller\n"
     "at cycle_period with zero-order hold, brakes, and a collision monitor over every checked pair.\n"
-    "Output files and summary keys: README.md, section \"Closed-loop simulation\".",
+    "Output files and summary keys: README.md, section \"Closed-loop simulation\".\n"
+    "campaign draws a progress bar on stderr when it is a terminal and the run takes over a second.",
     runSimulate}};
 
 }  // namespace
