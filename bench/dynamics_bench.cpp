@@ -35,8 +35,7 @@ void massAndGravity(benchmark::State& state, const sca::bench::BenchContext& ctx
   std::size_t k = 0;
   for (auto _ : state) {
     const Eigen::VectorXd& q = ctx.configurations[k++ % ctx.configurations.size()];
-    sca::computeLinkPoses(ctx.model, q, X_WL);  // (2): the cycle's kinematics, for every backend
-    backend->setConfiguration(q, X_WL);
+    sca::setDynamicsConfiguration(ctx.model, q, X_WL, *backend);  // (2): the cycle's kinematics, for every backend
     backend->massMatrix(M);
     backend->gravityTorques(g);
     benchmark::DoNotOptimize(M.data());
@@ -57,8 +56,7 @@ void jacobians(benchmark::State& state, const sca::bench::BenchContext& ctx, con
   std::size_t k = 0;
   for (auto _ : state) {
     const Eigen::VectorXd& q = ctx.configurations[k++ % ctx.configurations.size()];
-    sca::computeLinkPoses(ctx.model, q, X_WL);
-    backend->setConfiguration(q, X_WL);
+    sca::setDynamicsConfiguration(ctx.model, q, X_WL, *backend);
     for (sca::LinkIndex l = 0; l < links; ++l) {
       backend->pointJacobian(l, p_L, J);
       benchmark::DoNotOptimize(J.data());

@@ -25,3 +25,16 @@ void computeLinkPoses(const Model& model, const Eigen::Ref<const Eigen::VectorXd
 }
 
 }  // namespace sca
+
+// setDynamicsConfiguration: the one function here that needs the dynamics interface.
+#include "sca/dynamics.hpp"
+
+namespace sca {
+
+void setDynamicsConfiguration(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q,
+                              std::span<Eigen::Isometry3d> X_WL, DynamicsBackend& dynamics) {
+  computeLinkPoses(model, q, X_WL);  // (2)
+  dynamics.setConfiguration(q, X_WL);
+}
+
+}  // namespace sca

@@ -62,15 +62,14 @@ ThrowGeometry throwGeometry(const Model& model, const ThrowSpec& spec) {
     throw std::invalid_argument("throw: the pair " + spec.thrown_volume + " / " + spec.target_volume + " is not checked or cannot move");
   std::vector<Eigen::Isometry3d> X_WL(locked.kinematics.links.size());
   std::vector<PairDistance> all(locked.checked_pairs.size());
-  computeLinkPoses(locked, q, X_WL);
+  auto dyn = makeDynamicsBackend("reference", locked);
+  setDynamicsConfiguration(locked, q, X_WL, *dyn);  // the poses X_WL at q, for the distances too
   makeDistanceBackend("reference", locked)->computeDistances(X_WL, all);
   const bool thrown_is_a = locked.checked_pairs[pair].a == *thrown;
   const Eigen::Vector3d p_W = thrown_is_a ? all[pair].p_W_a : all[pair].p_W_b;
   const Eigen::Vector3d e_W = thrown_is_a ? all[pair].e_W : Eigen::Vector3d(-all[pair].e_W);
   const LinkIndex link = locked.volumes[*thrown].link;
 
-  auto dyn = makeDynamicsBackend("reference", locked);
-  dyn->setConfiguration(q, X_WL);
   g.M.resize(n, n);
   dyn->massMatrix(g.M);
   Eigen::Matrix3Xd J_x(3, n);

@@ -119,8 +119,7 @@ RunResult simulate(const Model& model, const Scenario& scenario, const Simulatio
     auto dyn = makeDynamicsBackend("reference", reduced);
     Eigen::MatrixXd M(n, n);
     std::vector<Eigen::Isometry3d> X_WL0(reduced.kinematics.links.size());
-    computeLinkPoses(reduced, q, X_WL0);
-    dyn->setConfiguration(q, X_WL0);
+    setDynamicsConfiguration(reduced, q, X_WL0, *dyn);
     dyn->massMatrix(M);
     joint_inertia = M.diagonal();
   }

@@ -168,8 +168,7 @@ Comparison compare(const Model& model, const CycleOutput& r, const CycleOutput& 
     return p.action != PairAction::kField && p.action != PairAction::kOutside;
   };
   std::vector<Eigen::Isometry3d> X_WL(model.kinematics.links.size());
-  computeLinkPoses(model, q, X_WL);
-  dynamics.setConfiguration(q, X_WL);
+  setDynamicsConfiguration(model, q, X_WL, dynamics);
   // The rebuilt per-pair torques must add up to the reference's tau_coll (29), else the
   // common-pair comparison below proves nothing.
   Eigen::VectorXd tau_sum = Eigen::VectorXd::Zero(q.size());

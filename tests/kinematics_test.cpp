@@ -1,10 +1,14 @@
-// Forward kinematics (2) against hand-computed poses of small chains.
+// Forward kinematics (2) against hand-computed poses of small chains; setDynamicsConfiguration
+// hands the dynamics exactly those poses.
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "sca/dynamics.hpp"
 #include "sca/kinematics.hpp"
+#include "sca/model_io.hpp"
 #include "support/test_support.hpp"
 
 namespace sca {
@@ -72,6 +76,34 @@ TEST(Kinematics, BranchesDoNotInfluenceEachOther) {
   EXPECT_TRUE(X1[left].isApprox(X2[left], kTol));
   EXPECT_FALSE(X1[right].isApprox(X2[right], 1e-3));
   EXPECT_LT((X1[left].translation() - Eigen::Vector3d(-0.2 * std::sin(0.4), 0.2 * std::cos(0.4), 1)).norm(), kTol);
+}
+
+TEST(Kinematics, SetDynamicsConfigurationIsComputeLinkPosesThenSetConfigurationAndAllocatesNothing) {
+  const Model model = loadModel(test::modelsDir() / "panda");
+  const auto n = model.dof();
+  const auto by_helper = makeDynamicsBackend("reference", model), by_hand = makeDynamicsBackend("reference", model);
+  ASSERT_TRUE(by_helper->allocationFree());
+  std::mt19937 rng(5);
+  std::vector<Eigen::Isometry3d> X_helper(model.kinematics.links.size()), X_hand(X_helper.size());
+  Eigen::MatrixXd M_helper(n, n), M_hand(n, n);
+  for (int sample = 0; sample < 3; ++sample) {
+    const Eigen::VectorXd q = test::randomConfiguration(model, rng);
+    std::int64_t allocations = 0;
+    {
+      test::AllocationCounter counter;
+      setDynamicsConfiguration(model, q, X_helper, *by_helper);
+      allocations = counter.count();
+    }
+    EXPECT_EQ(allocations, 0) << "sample " << sample;
+    computeLinkPoses(model, q, X_hand);
+    by_hand->setConfiguration(q, X_hand);
+    // The same operations in the same order: equal to the last bit.
+    for (std::size_t k = 0; k < X_hand.size(); ++k)
+      EXPECT_EQ(X_helper[k].matrix(), X_hand[k].matrix()) << "sample " << sample << ", link " << k;
+    by_helper->massMatrix(M_helper);
+    by_hand->massMatrix(M_hand);
+    EXPECT_EQ(M_helper, M_hand) << "sample " << sample;
+  }
 }
 
 }  // namespace

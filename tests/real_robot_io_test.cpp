@@ -84,10 +84,9 @@ TEST(Inertia, IcubRepairedInertiasAreValidAndSimbodyAgreesOnPositiveDefiniteM) {
     const Eigen::VectorXd q = trial == 0 ? Eigen::VectorXd::Zero(m.dof()) : test::randomConfiguration(m, rng);
     Eigen::MatrixXd M_ref(m.dof(), m.dof()), M_sim(m.dof(), m.dof());
     std::vector<Eigen::Isometry3d> X_WL(m.kinematics.links.size());
-    computeLinkPoses(m, q, X_WL);
-    reference->setConfiguration(q, X_WL);
+    setDynamicsConfiguration(m, q, X_WL, *reference);
     reference->massMatrix(M_ref);
-    simbody->setConfiguration(q, X_WL);
+    simbody->setConfiguration(q, X_WL);  // the same poses
     simbody->massMatrix(M_sim);
     EXPECT_LE((M_ref - M_sim).cwiseAbs().maxCoeff(), 1e-9 * M_ref.cwiseAbs().maxCoeff()) << "trial " << trial;
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(M_ref);

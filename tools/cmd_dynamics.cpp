@@ -23,8 +23,7 @@ int runDynamics(const ParsedArgs& args, std::ostream& out) {
   Eigen::MatrixXd M(n, n);
   Eigen::VectorXd g(n);
   std::vector<Eigen::Isometry3d> X_WL(model.kinematics.links.size());
-  computeLinkPoses(model, q, X_WL);  // (2), handed to the backend as a cycle does
-  backend->setConfiguration(q, X_WL);
+  setDynamicsConfiguration(model, q, X_WL, *backend);  // (2), handed to the backend as a cycle does
   backend->massMatrix(M);
   backend->gravityTorques(g);
 

@@ -23,8 +23,8 @@ class DynamicsBackend {
   virtual bool allocationFree() const = 0;
   /// Set the configuration every following query refers to, with the link poses the caller's
   /// forward kinematics computed for it, so that a cycle runs forward kinematics once (2):
-  /// X_WL = computeLinkPoses(model, q) (sca/kinematics.hpp). A backend that keeps its own
-  /// kinematics (Simbody) uses q only.
+  /// X_WL = computeLinkPoses(model, q) (sca/kinematics.hpp; setDynamicsConfiguration there does
+  /// both). A backend that keeps its own kinematics (Simbody) uses q only.
   /// @pre q.size() == dof, X_WL.size() == links and X_WL are the poses at q.
   virtual void setConfiguration(const Eigen::Ref<const Eigen::VectorXd>& q,
                                 std::span<const Eigen::Isometry3d> X_WL) = 0;

@@ -21,4 +21,15 @@ void computeLinkPoses(const Model& model, const Eigen::Ref<const Eigen::VectorXd
 /// Motion of a joint: the pose of the child link frame in the joint frame for joint value q.
 Eigen::Isometry3d jointMotion(const Joint& joint, double q);
 
+class DynamicsBackend;  // sca/dynamics.hpp
+
+/// The dynamics at q from the caller's forward kinematics, as a cycle runs it (2): computes
+/// X_WL = computeLinkPoses(model, q) into the caller's buffer, then
+/// dynamics.setConfiguration(q, X_WL). Allocates nothing itself (whether the backend does:
+/// DynamicsBackend::allocationFree()); X_WL holds the poses afterwards, for the distance queries
+/// of the same q.
+/// @pre as computeLinkPoses; dynamics was made for model.
+void setDynamicsConfiguration(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q,
+                              std::span<Eigen::Isometry3d> X_WL, DynamicsBackend& dynamics);
+
 }  // namespace sca

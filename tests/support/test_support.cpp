@@ -128,8 +128,7 @@ thread_local std::int64_t g_allocations = 0;
 
 void setConfiguration(DynamicsBackend& backend, const Model& model, const Eigen::VectorXd& q) {
   std::vector<Eigen::Isometry3d> X_WL(model.kinematics.links.size());
-  computeLinkPoses(model, q, X_WL);
-  backend.setConfiguration(q, X_WL);
+  setDynamicsConfiguration(model, q, X_WL, backend);
 }
 
 AllocationCounter::AllocationCounter() : start_(g_allocations) {}

@@ -52,8 +52,8 @@ Inertia randomInertia(std::mt19937& rng);
 /// unlimited).
 Eigen::VectorXd randomConfiguration(const Model& model, std::mt19937& rng);
 
-/// backend.setConfiguration(q, X_WL) with X_WL = computeLinkPoses(model, q): forward kinematics
-/// once, as a cycle runs it (allocates the poses; not for allocation tests).
+/// setDynamicsConfiguration (sca/kinematics.hpp) into poses of its own: forward kinematics once,
+/// as a cycle runs it (allocates the poses; not for allocation tests).
 void setConfiguration(DynamicsBackend& backend, const Model& model, const Eigen::VectorXd& q);
 
 /// The vectors a test owns for one cycle; converts to the views sca::CycleInput takes (the
