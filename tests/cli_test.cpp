@@ -217,8 +217,7 @@ TEST(Cli, ExclusionsBadArgumentsAndFiles) {
 }
 
 TEST(Cli, InfoSaysWhereTheExclusionsComeFrom) {
-  const auto dir = sca::test::scratchDir("cli_no_srdf") / "panda";
-  std::filesystem::create_directories(dir);
+  const auto dir = sca::test::scratchModelDir("cli_no_srdf", "panda");
   std::filesystem::copy_file(sca::test::modelsDir() / "panda" / "panda.urdf", dir / "panda.urdf");
   const CliRun r = run("info " + dir.string() + " --json");
   ASSERT_EQ(r.status, 0) << r.out;

@@ -3,7 +3,6 @@
 // fractions are known in closed form; determinism by seed, the SRDF round trip, and no brake at
 // q = 0 on every bundled model with its generated exclusions.
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <set>
 #include <string>
@@ -11,7 +10,6 @@
 
 #include <gtest/gtest.h>
 
-#include "sca/errors.hpp"
 #include "sca/exclusions.hpp"
 #include "sca/model_io.hpp"
 #include "sca/pipeline.hpp"
@@ -119,9 +117,8 @@ const char* const kUrdf = R"(<?xml version="1.0"?>
 class Reasons : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = test::scratchDir(::testing::UnitTest::GetInstance()->current_test_info()->name()) / "reasons";
-    fs::create_directories(dir_);
-    std::ofstream(dir_ / "reasons.urdf") << kUrdf;
+    dir_ = test::scratchModelDir(test::currentTestName(), "reasons");
+    test::writeFile(dir_ / "reasons.urdf", kUrdf);
     model_ = loadModel(dir_);
   }
   LinkIndex link(const std::string& name) const { return *model_.findLink(name); }
@@ -150,8 +147,8 @@ TEST_F(Reasons, WithoutSrdfAdjacentPairsAreExcluded) {
 
 TEST_F(Reasons, AnSrdfAddsToParentChildAdjacency) {
   // The SRDF's reason wins where it names an adjacent pair.
-  std::ofstream(dir_ / "mine.srdf") << R"(<robot name="reasons"><disable_collisions link1="c" link2="d" reason="User"/>
-    <disable_collisions link1="base" link2="f" reason="Never"/></robot>)";
+  test::writeFile(dir_ / "mine.srdf", R"(<robot name="reasons"><disable_collisions link1="c" link2="d" reason="User"/>
+    <disable_collisions link1="base" link2="f" reason="Never"/></robot>)");
   const Model m = loadModel(dir_, LoadOptions{.srdf = dir_ / "mine.srdf"});
   std::map<std::string, int> by_reason;
   for (const auto& e : m.excluded_pairs) ++by_reason[e.reason];
@@ -182,12 +179,8 @@ TEST(AdjacencyWithAnSrdf, TheBundledSrdfsKeepTheirCounts) {
 }
 
 TEST_F(Reasons, AMissingSrdfFileIsAModelErrorNamingIt) {
-  try {
-    loadModel(dir_, LoadOptions{.srdf = dir_ / "nosuch.srdf"});
-    FAIL() << "no error";
-  } catch (const ModelError& e) {
-    EXPECT_NE(std::string(e.what()).find("nosuch.srdf"), std::string::npos) << e.what();
-  }
+  const std::string message = test::loadError(dir_, LoadOptions{.srdf = dir_ / "nosuch.srdf"});
+  EXPECT_NE(message.find("nosuch.srdf"), std::string::npos) << message;
 }
 
 TEST_F(Reasons, EachPairGetsTheReasonItsGeometryImplies) {
@@ -285,7 +278,7 @@ TEST(ExclusionsSrdf, LoadModelReadsTheSameExclusionsAndConfigurationsBack) {
   options.samples = 200;
   const ExclusionResult r = computeExclusions(panda, options);
   const fs::path file = test::scratchDir("exclusions_round_trip") / "panda.srdf";
-  std::ofstream(file) << exclusionsSrdf(panda, r);
+  test::writeFile(file, exclusionsSrdf(panda, r));
   const Model back = loadModel(test::modelsDir() / "panda", LoadOptions{.srdf = file});
   std::set<std::tuple<std::string, std::string, std::string>> expected;
   for (const auto& e : r.disabled)
@@ -318,7 +311,7 @@ TEST_P(BundledModel, NoBrakeAtTheZeroConfigurationWithTheGeneratedExclusions) {
   ExclusionOptions options;
   options.samples = 100;
   const fs::path file = test::scratchDir("exclusions_" + GetParam()) / "generated.srdf";
-  std::ofstream(file) << exclusionsSrdf(own, computeExclusions(own, options));
+  test::writeFile(file, exclusionsSrdf(own, computeExclusions(own, options)));
   const Model model = loadModel(dir, LoadOptions{.srdf = file});
   for (const std::string implementation : {"reference", "optimized"}) {
     PipelineOptions po;

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <algorithm>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <random>
 #include <set>
@@ -45,7 +44,7 @@ const std::map<std::string, double> kMuJoCoEigenTolerance = {{"mjcf_torso.xml:ha
 fs::path humanoid() { return test::modelsDir() / "mujoco_humanoid" / "mujoco_humanoid.xml"; }
 fs::path torso() { return test::modelsDir() / "mjcf_torso" / "mjcf_torso.xml"; }
 
-void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+using test::writeFile;
 
 #if SCA_HAVE_MUJOCO
 
@@ -266,7 +265,7 @@ TEST(MjcfAgainstMuJoCo, EulerSequencesAndAngleUnits) {
       const double f = radian ? M_PI / 180.0 : 1.0;
       auto a = [&](double deg) { return std::to_string(deg * f); };
       const fs::path file = dir / ("euler_" + std::to_string(n++) + ".xml");
-      write(file, "<mujoco model=\"euler\"><compiler angle=\"" + std::string(radian ? "radian" : "degree") +
+      writeFile(file, "<mujoco model=\"euler\"><compiler angle=\"" + std::string(radian ? "radian" : "degree") +
                       "\" eulerseq=\"" + seq + "\" autolimits=\"true\"/><worldbody>"
                       "<body name=\"a\" pos=\"0.1 0.2 0.3\" euler=\"" + a(30) + " " + a(-50) + " " + a(70) + "\">"
                       "<joint name=\"ja\" axis=\"1 2 3\" pos=\"0.05 0 0.1\" range=\"" + a(-40) + " " + a(60) + "\" ref=\"" + a(10) + "\"/>"
@@ -297,7 +296,7 @@ TEST(MjcfAgainstMuJoCo, InertiaFromGeoms) {
   bodies.push_back(all);
   for (std::size_t k = 0; k < bodies.size(); ++k) {
     const fs::path file = dir / ("inertia_" + std::to_string(k) + ".xml");
-    write(file, R"(<mujoco model="inertia"><compiler inertiafromgeom="true" autolimits="true"/>
+    writeFile(file, R"(<mujoco model="inertia"><compiler inertiafromgeom="true" autolimits="true"/>
   <worldbody><geom name="w" type="sphere" size="0.01" pos="0 0 -1"/><body name="a">
     <joint name="j" axis="0 1 0"/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>)" + bodies[k] + R"(
   </body></worldbody></mujoco>)");

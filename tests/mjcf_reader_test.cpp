@@ -8,7 +8,6 @@
 
 #include <gtest/gtest.h>
 
-#include "sca/errors.hpp"
 #include "sca/mesh.hpp"
 #include "sca/model_io.hpp"
 #include "support/test_support.hpp"
@@ -18,24 +17,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
-
 bool contains(const std::vector<std::string>& list, const std::string& part) {
   for (const auto& s : list)
     if (s.find(part) != std::string::npos) return true;
   return false;
 }
 
-/// The ModelError message of loading `file` (fails the test if it loads).
-std::string loadError(const fs::path& file) {
-  try {
-    loadModel(file);
-  } catch (const ModelError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << file << " loaded without error";
-  return "";
-}
+using test::loadError;
+using test::writeFile;
 
 TEST(MjcfReader, HumanoidCounts) {
   const Model m = loadModel(test::modelsDir() / "mujoco_humanoid");
@@ -84,8 +73,7 @@ TEST(MjcfReader, TorsoCountsAndChains) {
 }
 
 TEST(MjcfReader, SidecarsAndCollisionGroups) {
-  const fs::path dir = test::scratchDir("mjcf_sidecars") / "robot";
-  fs::create_directories(dir);
+  const fs::path dir = test::scratchModelDir("mjcf_sidecars", "robot");
   const std::string mjcf = R"(<mujoco model="robot"><compiler autolimits="true"/>
   <default><default class="collision"><geom group="3"/></default><default class="visual"><geom contype="0" conaffinity="0" group="2" density="0"/></default></default>
   <worldbody><body name="a"><joint name="ja" axis="0 0 1"/>
@@ -99,7 +87,7 @@ TEST(MjcfReader, SidecarsAndCollisionGroups) {
           <geom name="c_vis" class="visual" type="mesh" mesh="absent"/>
   </body></body></body></worldbody>
   <asset><mesh name="absent" file="absent.stl"/></asset></mujoco>)";
-  write(dir / "robot.xml", mjcf);
+  writeFile(dir / "robot.xml", mjcf);
   {
     // No geom can touch by contype/conaffinity: group 3 is taken; the visual mesh is never read.
     const Model m = loadModel(dir);
@@ -112,18 +100,14 @@ TEST(MjcfReader, SidecarsAndCollisionGroups) {
     // Groups named explicitly: the visual geoms, whose mesh file is absent -> a clear error.
     LoadOptions visual;
     visual.mjcf_collision_groups = std::vector<int>{2};
-    try {
-      loadModel(dir, visual);
-      ADD_FAILURE() << "the absent mesh was not reported";
-    } catch (const ModelError& e) {
-      EXPECT_NE(std::string(e.what()).find("robot.xml:11: geom 'c_vis': mesh 'absent': file"), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find("absent.stl' not found"), std::string::npos) << e.what();
-    }
+    const std::string message = loadError(dir, visual);
+    EXPECT_NE(message.find("robot.xml:11: geom 'c_vis': mesh 'absent': file"), std::string::npos) << message;
+    EXPECT_NE(message.find("absent.stl' not found"), std::string::npos) << message;
   }
   {
     // The SSV file's collision_groups and ignore list, the SRDF's disable_collisions.
-    write(dir / "robot.ssv.yaml", "collision_groups: [2]\nignore_urdf_collision: [c]\n");
-    write(dir / "robot.srdf", R"(<robot name="robot"><disable_collisions link1="a" link2="c" reason="Never"/>
+    writeFile(dir / "robot.ssv.yaml", "collision_groups: [2]\nignore_urdf_collision: [c]\n");
+    writeFile(dir / "robot.srdf", R"(<robot name="robot"><disable_collisions link1="a" link2="c" reason="Never"/>
       <group_state name="bent" group="all"><joint name="jb" value="0.5"/></group_state></robot>)");
     const Model m = loadModel(dir);
     EXPECT_EQ(m.volumes.size(), 2u);  // a_vis, b_vis
@@ -183,7 +167,7 @@ TEST(MjcfReader, BadInput) {
     if (std::string(c.name) == "range_no_autolimits") {
       text = "<mujoco model=\"bad\">\n<compiler autolimits=\"false\"/>\n<worldbody>\n" + c.body + kTail;
     }
-    write(file, text);
+    writeFile(file, text);
     const std::string message = loadError(file);
     const std::string at = file.string() + ":" + std::to_string(c.line) + ": ";
     EXPECT_EQ(message.rfind(at, 0), 0u) << message;
@@ -211,7 +195,7 @@ TEST(MjcfReader, CollisionMeshFitted) {
   const std::string header = R"(<mujoco model="m"><compiler meshdir="meshes"/><asset><mesh file="link.stl" scale="2 1 0.5"/></asset>
 <worldbody><geom name="w" size="0.1"/><body name="a"><joint/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
 )";
-  write(dir / "m.xml", header + R"(<geom name="g" type="mesh" mesh="link" pos="0.3 0 0" euler="0 0 90"/></body></worldbody></mujoco>)");
+  writeFile(dir / "m.xml", header + R"(<geom name="g" type="mesh" mesh="link" pos="0.3 0 0" euler="0 0 90"/></body></worldbody></mujoco>)");
   const Model m = loadModel(dir / "m.xml");
   const auto g = m.findVolume("g");
   ASSERT_TRUE(g);
@@ -229,36 +213,36 @@ TEST(MjcfReader, CollisionMeshFitted) {
   for (const auto& w : m.warnings) warned |= w.kind == "volume_fitted" && w.subject == "a";
   EXPECT_TRUE(warned);
 
-  write(dir / "meshes" / "empty.stl", "solid link\nendsolid link\n");
-  write(dir / "m.xml", R"(<mujoco model="m"><compiler meshdir="meshes"/><asset><mesh file="empty.stl"/></asset>
+  writeFile(dir / "meshes" / "empty.stl", "solid link\nendsolid link\n");
+  writeFile(dir / "m.xml", R"(<mujoco model="m"><compiler meshdir="meshes"/><asset><mesh file="empty.stl"/></asset>
 <worldbody><geom name="w" size="0.1"/><body name="a"><joint/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
 <geom name="g" type="mesh" mesh="empty"/></body></worldbody></mujoco>)");
   std::string message = loadError(dir / "m.xml");
   EXPECT_EQ(message.rfind((dir / "m.xml").string() + ":3: geom 'g': mesh 'empty': ", 0), 0u) << message;
   EXPECT_NE(message.find((dir / "meshes" / "empty.stl").string()), std::string::npos) << message;
 
-  write(dir / "meshes" / "link.msh", "not read");
-  write(dir / "m.xml", R"(<mujoco model="m"><compiler meshdir="meshes"/><asset><mesh name="link" file="link.msh"/></asset>
+  writeFile(dir / "meshes" / "link.msh", "not read");
+  writeFile(dir / "m.xml", R"(<mujoco model="m"><compiler meshdir="meshes"/><asset><mesh name="link" file="link.msh"/></asset>
 <worldbody><geom name="w" size="0.1"/><body name="a"><joint/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
 <geom name="g" type="mesh" mesh="link"/></body></worldbody></mujoco>)");
   message = loadError(dir / "m.xml");
   EXPECT_NE(message.find(":3: geom 'g': mesh 'link': '" + (dir / "meshes" / "link.msh").string() + "': MuJoCo's .msh"),
             std::string::npos) << message;
 
-  write(dir / "m.xml", R"(<mujoco model="m"><compiler meshdir="meshes"/><asset><mesh file="link.stl" refpos="0 0 1"/></asset>
+  writeFile(dir / "m.xml", R"(<mujoco model="m"><compiler meshdir="meshes"/><asset><mesh file="link.stl" refpos="0 0 1"/></asset>
 <worldbody><geom name="w" size="0.1"/><body name="a"><joint/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
 <geom name="g" type="mesh" mesh="link"/></body></worldbody></mujoco>)");
   message = loadError(dir / "m.xml");
   EXPECT_NE(message.find(":3: geom 'g': mesh 'link': <mesh refpos> is not read"), std::string::npos) << message;
 
-  write(dir / "m.xml", R"(<mujoco model="m"><compiler meshdir="meshes"/><asset><mesh file="missing.stl"/></asset>
+  writeFile(dir / "m.xml", R"(<mujoco model="m"><compiler meshdir="meshes"/><asset><mesh file="missing.stl"/></asset>
 <worldbody><geom name="w" size="0.1"/><body name="a"><joint/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
 <geom name="g" type="mesh" mesh="missing"/></body></worldbody></mujoco>)");
   message = loadError(dir / "m.xml");
   EXPECT_NE(message.find(":3: geom 'g': mesh 'missing': file '" + (dir / "meshes" / "missing.stl").string() + "' not found"),
             std::string::npos) << message;
   // Without <inertial> the body's inertia would need the mesh: also an error naming it.
-  write(dir / "m.xml", R"(<mujoco model="m"><compiler meshdir="meshes"/><asset><mesh file="link.stl"/></asset>
+  writeFile(dir / "m.xml", R"(<mujoco model="m"><compiler meshdir="meshes"/><asset><mesh file="link.stl"/></asset>
 <worldbody><body name="a"><joint/>
 <geom name="g" type="mesh" mesh="link" contype="0" conaffinity="0"/></body></worldbody></mujoco>)");
   EXPECT_NE(loadError(dir / "m.xml").find("m.xml:3: geom 'g' (mesh 'link'): body 'a' takes its inertia from its geoms"), std::string::npos);
@@ -266,14 +250,14 @@ TEST(MjcfReader, CollisionMeshFitted) {
 
 TEST(MjcfReader, UnknownExcludeBody) {
   const fs::path file = test::scratchDir("mjcf_exclude") / "e.xml";
-  write(file, "<mujoco>\n<worldbody><body name=\"a\"><geom size=\"0.1\"/></body></worldbody>\n<contact>\n"
+  writeFile(file, "<mujoco>\n<worldbody><body name=\"a\"><geom size=\"0.1\"/></body></worldbody>\n<contact>\n"
               "<exclude body1=\"a\" body2=\"nobody\"/></contact></mujoco>");
   EXPECT_EQ(loadError(file).rfind(file.string() + ":4: unknown body 'nobody'", 0), 0u) << loadError(file);
 }
 
 TEST(MjcfReader, MalformedXmlNamesTheLine) {
   const fs::path file = test::scratchDir("mjcf_malformed") / "m.xml";
-  write(file, "<mujoco>\n<worldbody>\n<body name=\"a\">\n</worldbody>\n</mujoco>\n");
+  writeFile(file, "<mujoco>\n<worldbody>\n<body name=\"a\">\n</worldbody>\n</mujoco>\n");
   const std::string message = loadError(file);
   EXPECT_EQ(message.rfind(file.string() + ":", 0), 0u) << message;
   EXPECT_NE(message.find("malformed XML"), std::string::npos) << message;
@@ -281,24 +265,24 @@ TEST(MjcfReader, MalformedXmlNamesTheLine) {
 
 TEST(MjcfReader, IncludesRelativeAndCyclic) {
   const fs::path dir = test::scratchDir("mjcf_include");
-  write(dir / "main.xml", "<mujoco model=\"inc\">\n<include file=\"parts.xml\"/>\n<worldbody><body name=\"a\"><joint/>"
+  writeFile(dir / "main.xml", "<mujoco model=\"inc\">\n<include file=\"parts.xml\"/>\n<worldbody><body name=\"a\"><joint/>"
                           "<include file=\"geoms.xml\"/></body></worldbody></mujoco>");
-  write(dir / "parts.xml", "<mujoco><default><geom type=\"capsule\" size=\"0.05 0.2\"/></default></mujoco>");
-  write(dir / "geoms.xml", "<mujoco><geom name=\"g\"/></mujoco>");
+  writeFile(dir / "parts.xml", "<mujoco><default><geom type=\"capsule\" size=\"0.05 0.2\"/></default></mujoco>");
+  writeFile(dir / "geoms.xml", "<mujoco><geom name=\"g\"/></mujoco>");
   const Model m = loadModel(dir / "main.xml");
   ASSERT_EQ(m.volumes.size(), 0u);  // one body: no geom of another body to touch -> no volume...
   // ... until a second body exists; the included default makes g a capsule of half-length 0.2.
-  write(dir / "geoms.xml", "<mujoco><geom name=\"g\"/><body name=\"b\" pos=\"1 0 0\"><joint/><geom name=\"h\"/></body></mujoco>");
+  writeFile(dir / "geoms.xml", "<mujoco><geom name=\"g\"/><body name=\"b\" pos=\"1 0 0\"><joint/><geom name=\"h\"/></body></mujoco>");
   const Model m2 = loadModel(dir / "main.xml");
   ASSERT_EQ(m2.volumes.size(), 2u);
   EXPECT_NEAR((m2.volumes[0].p_L[1] - m2.volumes[0].p_L[0]).norm(), 0.4, 1e-15);
 
-  write(dir / "geoms.xml", "<mujoco>\n<include file=\"main.xml\"/></mujoco>");
+  writeFile(dir / "geoms.xml", "<mujoco>\n<include file=\"main.xml\"/></mujoco>");
   const std::string message = loadError(dir / "main.xml");
   EXPECT_EQ(message.rfind((dir / "geoms.xml").string() + ":2: ", 0), 0u) << message;
   EXPECT_NE(message.find("cyclic <include>: main.xml -> geoms.xml -> main.xml"), std::string::npos) << message;
 
-  write(dir / "geoms.xml", "<mujoco>\n<include file=\"absent.xml\"/></mujoco>");
+  writeFile(dir / "geoms.xml", "<mujoco>\n<include file=\"absent.xml\"/></mujoco>");
   const std::string missing = loadError(dir / "main.xml");
   EXPECT_NE(missing.find("geoms.xml:2: <include>: cannot open the MJCF file"), std::string::npos) << missing;
 }

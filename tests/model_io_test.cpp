@@ -65,13 +65,12 @@ volumes:
 class ModelFiles : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = test::scratchDir(::testing::UnitTest::GetInstance()->current_test_info()->name()) / "tiny";
-    fs::create_directories(dir_);
+    dir_ = test::scratchModelDir(test::currentTestName(), "tiny");
     write("tiny.urdf", kUrdf);
     write("tiny.srdf", kSrdf);
     write("tiny.ssv.yaml", kSsv);
   }
-  void write(const std::string& name, const std::string& text) { std::ofstream(dir_ / name) << text; }
+  void write(const std::string& name, const std::string& text) { test::writeFile(dir_ / name, text); }
   void replaceIn(const std::string& name, const std::string& from, const std::string& to) {
     std::ifstream in(dir_ / name);
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -80,15 +79,8 @@ class ModelFiles : public ::testing::Test {
     text.replace(at, from.size(), to);
     write(name, text);
   }
-  /// Loads and returns the ModelError message ("" when it loaded).
-  std::string loadError() {
-    try {
-      loadModel(dir_);
-    } catch (const ModelError& e) {
-      return e.what();
-    }
-    return "";
-  }
+  /// Loads and returns the ModelError message ("" and a failure when it loaded).
+  std::string loadError() { return test::loadError(dir_); }
   fs::path dir_;
 };
 
@@ -187,12 +179,8 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<BadCase>& info) { return std::string(info.param.name); });
 
 TEST(ModelLoading, MissingPathNamesIt) {
-  try {
-    loadModel("/nonexistent/robot");
-    FAIL() << "no error";
-  } catch (const ModelError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/robot"), std::string::npos) << e.what();
-  }
+  const std::string message = test::loadError("/nonexistent/robot");
+  EXPECT_NE(message.find("/nonexistent/robot"), std::string::npos) << message;
 }
 
 TEST(ModelLoading, PandaCapsulesMergeIntoOneVolumeEach) {

@@ -6,6 +6,9 @@
 #include <fstream>
 #include <new>
 
+#include <gtest/gtest.h>
+
+#include "sca/errors.hpp"
 #include "sca/kinematics.hpp"
 #include "sca/model_io.hpp"
 
@@ -27,6 +30,26 @@ std::filesystem::path scratchDir(const std::string& name) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
+}
+
+std::filesystem::path scratchModelDir(const std::string& name, const std::string& model) {
+  const auto dir = scratchDir(name) / model;
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::string currentTestName() { return ::testing::UnitTest::GetInstance()->current_test_info()->name(); }
+
+void writeFile(const std::filesystem::path& file, const std::string& text) { std::ofstream(file) << text; }
+
+std::string loadError(const std::filesystem::path& path, const LoadOptions& options) {
+  try {
+    loadModel(path, options);
+  } catch (const ModelError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << path << " loaded without error";
+  return "";
 }
 
 ModelBuilder::ModelBuilder(std::string name) {

@@ -12,6 +12,7 @@
 
 #include "sca/dynamics.hpp"
 #include "sca/model.hpp"
+#include "sca/model_io.hpp"
 #include "sca/pipeline.hpp"
 
 namespace sca::test {
@@ -22,6 +23,14 @@ inline std::filesystem::path modelsDir() { return std::filesystem::path(SCA_SOUR
 std::vector<std::string> bundledModels();
 /// A scratch directory for one test (created, emptied).
 std::filesystem::path scratchDir(const std::string& name);
+/// scratchDir(name) / model, created: the directory of a model whose files a test writes.
+std::filesystem::path scratchModelDir(const std::string& name, const std::string& model);
+/// The name of the running test (a fixture's scratch directory, one per test).
+std::string currentTestName();
+/// Writes text to file, replacing it: a model file, sidecar or mesh a test makes.
+void writeFile(const std::filesystem::path& file, const std::string& text);
+/// The sca::ModelError message of loadModel(path, options); a test failure, and "", when it loads.
+std::string loadError(const std::filesystem::path& path, const LoadOptions& options = {});
 
 /// Builds a Model by hand, link by link, in depth-first order (each new link hangs on an earlier
 /// one). finish() validates it with finalizeModel.
