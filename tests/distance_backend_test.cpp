@@ -16,11 +16,7 @@ namespace {
 
 using Eigen::Vector3d;
 
-Eigen::Isometry3d translation(double x, double y, double z) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Vector3d(x, y, z);
-  return X;
-}
+using test::translation;
 
 // A planar-ish arm over a base: base (fixed) with a box, link1 (revolute z) with a capsule,
 // link2 (revolute y) with a sphere, and a second branch with a flat quad and a tetrahedron.

@@ -66,11 +66,7 @@ constexpr double kJacobianFdTol = 1e-7;  // [m/rad]; round-off ~ eps |p| / h ~ 1
 constexpr double kGravityFdRelTol = 1e-7;  // relative to max|g|; round-off ~ eps |V| / h
 constexpr double kSameMathRelTol = 1e-12;  // two exact algorithms, reordered floating point
 
-Eigen::Isometry3d translation(double x, double y, double z) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Eigen::Vector3d(x, y, z);
-  return X;
-}
+using test::translation;
 
 TEST(ReferenceDynamics, IsRegisteredAndAllocationFree) {
   const Model model = test::randomChain(1, 3);

@@ -21,11 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 using Eigen::Vector3d;
 
-Eigen::Isometry3d at(double x, double y, double z) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Vector3d(x, y, z);
-  return X;
-}
+using test::translation;
 
 std::set<std::pair<std::string, std::string>> names(const Model& m, const std::vector<std::pair<LinkIndex, LinkIndex>>& pairs) {
   std::set<std::pair<std::string, std::string>> out;
@@ -36,14 +32,14 @@ std::set<std::pair<std::string, std::string>> names(const Model& m, const std::v
 TEST(AdjacentLinkPairs, FixedChainsAreOneBodyAndGeometryLessLinksJoinTheirNeighbours) {
   test::ModelBuilder b("chain");
   const Vector3d p0 = Vector3d::Zero();
-  const LinkIndex base = b.addLink("base", 0, JointType::kFixed, at(0, 0, 0));      // one body with the world
-  const LinkIndex l1 = b.addLink("l1", base, JointType::kRevolute, at(0, 0, 0.1));
-  const LinkIndex l1a = b.addLink("l1a", l1, JointType::kFixed, at(0, 0, 0.1));     // one body with l1
-  const LinkIndex l2 = b.addLink("l2", l1a, JointType::kRevolute, at(0, 0, 0.1));
-  const LinkIndex w = b.addLink("w", l2, JointType::kRevolute, at(0, 0, 0.1));      // no volume
-  const LinkIndex l3 = b.addLink("l3", w, JointType::kRevolute, at(0, 0, 0));
-  const LinkIndex l4 = b.addLink("l4", l3, JointType::kRevolute, at(0, 0, 0.1));
-  const LinkIndex s = b.addLink("s", base, JointType::kRevolute, at(1, 0, 0));
+  const LinkIndex base = b.addLink("base", 0, JointType::kFixed, translation(0, 0, 0));      // one body with the world
+  const LinkIndex l1 = b.addLink("l1", base, JointType::kRevolute, translation(0, 0, 0.1));
+  const LinkIndex l1a = b.addLink("l1a", l1, JointType::kFixed, translation(0, 0, 0.1));     // one body with l1
+  const LinkIndex l2 = b.addLink("l2", l1a, JointType::kRevolute, translation(0, 0, 0.1));
+  const LinkIndex w = b.addLink("w", l2, JointType::kRevolute, translation(0, 0, 0.1));      // no volume
+  const LinkIndex l3 = b.addLink("l3", w, JointType::kRevolute, translation(0, 0, 0));
+  const LinkIndex l4 = b.addLink("l4", l3, JointType::kRevolute, translation(0, 0, 0.1));
+  const LinkIndex s = b.addLink("s", base, JointType::kRevolute, translation(1, 0, 0));
   for (const LinkIndex l : {base, l1, l1a, l2, l3, l4, s}) b.addVolume("v" + std::to_string(l), l, 0.01, {p0});
   const Model m = b.finish();
   const std::set<std::pair<std::string, std::string>> expected = {
@@ -61,7 +57,7 @@ TEST(AdjacentLinkPairs, AGeometryLessRootConnectsItsChildren) {
   // MoveIt's rule: the world has no volume, so its children are adjacent to each other.
   test::ModelBuilder b("star");
   for (const char* name : {"a", "c"}) {
-    const LinkIndex l = b.addLink(name, 0, JointType::kRevolute, at(0, 0, 0));
+    const LinkIndex l = b.addLink(name, 0, JointType::kRevolute, translation(0, 0, 0));
     b.addVolume(name, l, 0.01, {Vector3d::Zero()});
   }
   const Model m = b.finish();
@@ -163,9 +159,9 @@ TEST_F(Reasons, AnSrdfAddsToParentChildAdjacency) {
 TEST(AdjacencyWithAnSrdf, RigidBodyAdjacencyIsTheSrdfsChoice) {
   // l0 - fixed - l1 - revolute - l2: l0-l2 are adjacent as rigid bodies, not as MoveIt links.
   test::ModelBuilder b("fixed_chain");
-  const LinkIndex l0 = b.addLink("l0", 0, JointType::kRevolute, at(0, 0, 0));
-  const LinkIndex l1 = b.addLink("l1", l0, JointType::kFixed, at(0, 0, 0.1));
-  const LinkIndex l2 = b.addLink("l2", l1, JointType::kRevolute, at(0, 0, 0.1));
+  const LinkIndex l0 = b.addLink("l0", 0, JointType::kRevolute, translation(0, 0, 0));
+  const LinkIndex l1 = b.addLink("l1", l0, JointType::kFixed, translation(0, 0, 0.1));
+  const LinkIndex l2 = b.addLink("l2", l1, JointType::kRevolute, translation(0, 0, 0.1));
   for (const LinkIndex l : {l0, l1, l2}) b.addVolume("v" + std::to_string(l), l, 0.01, {Vector3d::Zero()});
   const Model m = b.finish();
   EXPECT_EQ(names(m, adjacentLinkPairs(m)), (std::set<std::pair<std::string, std::string>>{{"l0", "l1"}, {"l0", "l2"}, {"l1", "l2"}}));

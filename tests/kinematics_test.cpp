@@ -16,11 +16,7 @@ namespace {
 
 constexpr double kTol = 1e-12;  // a few rounding steps of products of unit quaternions
 
-Eigen::Isometry3d translation(double x, double y, double z) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Eigen::Vector3d(x, y, z);
-  return X;
-}
+using test::translation;
 
 TEST(Kinematics, PlanarTwoLinkArmMatchesClosedForm) {
   test::ModelBuilder b("planar");

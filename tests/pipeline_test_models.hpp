@@ -50,12 +50,6 @@ inline const detail::DistanceRegistry::Registrar kSphereDistanceRegistrar{
     "test-spheres", "exact sphere-sphere distances (tests only)",
     [](const Model& m) -> std::unique_ptr<DistanceBackend> { return std::make_unique<SphereDistance>(m); }};
 
-inline Eigen::Isometry3d translation(double x, double y, double z) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Eigen::Vector3d(x, y, z);
-  return X;
-}
-
 /// Two point masses on prismatic joints along world x, each carrying a sphere of radius r:
 /// slider a at x = q0, slider b at x = gap + q1. Then J_i = [1, 0], J_j = [0, 1] along e = +x and
 /// M = diag(m_a, m_b): the reflected masses are the masses and (16) is exact (no Coriolis).

@@ -32,6 +32,13 @@ void writeFile(const std::filesystem::path& file, const std::string& text);
 /// The sca::ModelError message of loadModel(path, options); a test failure, and "", when it loads.
 std::string loadError(const std::filesystem::path& path, const LoadOptions& options = {});
 
+/// The pose of a pure translation by (x, y, z) [m]: a joint frame X_PJ of a hand-built model.
+inline Eigen::Isometry3d translation(double x, double y, double z) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(x, y, z);
+  return X;
+}
+
 /// Builds a Model by hand, link by link, in depth-first order (each new link hangs on an earlier
 /// one). finish() validates it with finalizeModel.
 class ModelBuilder {
