@@ -74,41 +74,28 @@ TEST(AdjacentLinkPairs, AGeometryLessRootConnectsItsChildren) {
 //   f: revolute about y at (5, 0, 0), sphere r 0.1 at z = 0.5: d(a, f) = 0.5 |cos q| - 0.2, in
 //      contact for |cos q| <= 0.41: a share 1 - (2/pi) acos(0.41) = 0.269 -> checked;
 //   a-c, a-d: never within 1.5 m -> Never with include_never only.
-const char* const kUrdf = R"(<?xml version="1.0"?>
-<robot name="reasons">
-  <link name="base"><collision><origin xyz="0 -5 0"/><geometry><sphere radius="0.01"/></geometry></collision></link>
-  <joint name="ja" type="revolute"><parent link="base"/><child link="a"/><axis xyz="1 0 0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="1" velocity="1"/></joint>
-  <link name="a">
-    <inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
-    <collision><origin xyz="6.15 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.1" length="11.7"/></geometry></collision>
-  </link>
-  <joint name="jb" type="prismatic"><parent link="base"/><child link="b"/><axis xyz="1 0 0"/>
-    <limit lower="0" upper="10" effort="1" velocity="1"/></joint>
-  <link name="b">
-    <inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
-    <collision><geometry><sphere radius="0.1"/></geometry></collision>
-  </link>
-  <joint name="jc" type="revolute"><parent link="base"/><child link="c"/><origin xyz="0 2 0"/><axis xyz="0 0 1"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="1" velocity="1"/></joint>
-  <link name="c">
-    <inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
-    <collision><origin xyz="0.5 0 0"/><geometry><sphere radius="0.1"/></geometry></collision>
-  </link>
-  <joint name="jd" type="revolute"><parent link="base"/><child link="d"/><origin xyz="1 2 0"/><axis xyz="0 0 1"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="1" velocity="1"/></joint>
-  <link name="d">
-    <inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
-    <collision><origin xyz="-0.5 0 0"/><geometry><sphere radius="0.1"/></geometry></collision>
-  </link>
-  <joint name="jf" type="revolute"><parent link="base"/><child link="f"/><origin xyz="5 0 0"/><axis xyz="0 1 0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="1" velocity="1"/></joint>
-  <link name="f">
-    <inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
-    <collision><origin xyz="0 0 0.5"/><geometry><sphere radius="0.1"/></geometry></collision>
-  </link>
-</robot>
-)";
+/// Joint "j<link>" from base to `link` (1 kg, one collision element): `frame` is the joint's
+/// <origin> (if any) and <axis>, `limits` its lower and upper, `collision` the collision element's
+/// <origin> (if any) and <geometry>.
+std::string child(const std::string& link, const std::string& type, const std::string& frame,
+                  const std::string& limits, const std::string& collision) {
+  return "  <joint name=\"j" + link + "\" type=\"" + type + "\"><parent link=\"base\"/><child link=\"" + link +
+         "\"/>" + frame + "\n    <limit " + limits + " effort=\"1\" velocity=\"1\"/></joint>\n  <link name=\"" + link +
+         "\">\n    <inertial><mass value=\"1\"/><inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" "
+         "izz=\"0.01\"/></inertial>\n    <collision>" + collision + "</collision>\n  </link>\n";
+}
+const std::string kTurn = R"(lower="-3.141592653589793" upper="3.141592653589793")";
+const std::string kSphere = R"(<geometry><sphere radius="0.1"/></geometry>)";
+const std::string kUrdf =
+    "<?xml version=\"1.0\"?>\n<robot name=\"reasons\">\n  <link name=\"base\"><collision><origin xyz=\"0 -5 0\"/>"
+    "<geometry><sphere radius=\"0.01\"/></geometry></collision></link>\n" +
+    child("a", "revolute", R"(<axis xyz="1 0 0"/>)", kTurn,
+          R"(<origin xyz="6.15 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.1" length="11.7"/></geometry>)") +
+    child("b", "prismatic", R"(<axis xyz="1 0 0"/>)", R"(lower="0" upper="10")", kSphere) +
+    child("c", "revolute", R"(<origin xyz="0 2 0"/><axis xyz="0 0 1"/>)", kTurn, R"(<origin xyz="0.5 0 0"/>)" + kSphere) +
+    child("d", "revolute", R"(<origin xyz="1 2 0"/><axis xyz="0 0 1"/>)", kTurn, R"(<origin xyz="-0.5 0 0"/>)" + kSphere) +
+    child("f", "revolute", R"(<origin xyz="5 0 0"/><axis xyz="0 1 0"/>)", kTurn, R"(<origin xyz="0 0 0.5"/>)" + kSphere) +
+    "</robot>\n";
 
 class Reasons : public ::testing::Test {
  protected:
