@@ -147,7 +147,8 @@ TEST(Cli, SimulateUsageErrorsAndOutputFiles) {
                                  "simulate " + model("justin") + " --scenario throw --zeta 0,x",
                                  "simulate " + model("justin") + " --scenario throw --energy -1",
                                  "simulate " + model("justin") + " --scenario throw --start nosuchpose",
-                                 "simulate " + model("justin") + " --scenario campaign --count many"}) {
+                                 "simulate " + model("justin") + " --scenario campaign --count many",
+                                 "simulate " + model("justin") + " --scenario campaign --count -1"}) {
     const CliRun r = run(args);
     EXPECT_EQ(r.status, 2) << args << "\n" << r.out;
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << args << "\n" << r.out;

@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -154,6 +155,20 @@ Eigen::VectorXd parseVector(const std::string& text, std::int32_t expected_size,
     throw UsageError(what + " needs " + std::to_string(expected_size) + " values (got " +
                      std::to_string(values.size()) + ")");
   return Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
+}
+
+std::uint64_t parseCount(const ParsedArgs& args, const std::string& name, std::uint64_t fallback) {
+  const auto v = args.value(name);
+  if (!v) return fallback;
+  std::size_t used = 0;
+  unsigned long long n = 0;
+  try {
+    if (!v->empty() && std::isdigit(static_cast<unsigned char>((*v)[0]))) n = std::stoull(*v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (v->empty() || used != v->size()) throw UsageError("--" + name + ": '" + *v + "' is not a non-negative integer");
+  return n;
 }
 
 Eigen::VectorXd selectConfiguration(const Model& model, const ParsedArgs& args) {

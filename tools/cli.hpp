@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <optional>
@@ -75,6 +76,9 @@ std::vector<OptionSpec> configurationOptions();
 /// The q selected by --config NAME or --q v1,v2,... (default: all zeros).
 /// Throws UsageError for an unknown configuration or a q of the wrong length / non-number.
 Eigen::VectorXd selectConfiguration(const Model& model, const ParsedArgs& args);
+/// The value of --name as a whole number >= 0, or fallback when absent (UsageError naming the
+/// option for anything else: "-3", "1.5", "x", "").
+std::uint64_t parseCount(const ParsedArgs& args, const std::string& name, std::uint64_t fallback);
 /// Parse "v1,v2,..." into a vector of the expected size (UsageError naming `what` otherwise).
 Eigen::VectorXd parseVector(const std::string& text, std::int32_t expected_size, const std::string& what);
 

@@ -11,20 +11,6 @@
 namespace sca::cli {
 namespace {
 
-std::uint64_t parseCount(const ParsedArgs& args, const std::string& name, std::uint64_t fallback) {
-  const auto v = args.value(name);
-  if (!v) return fallback;
-  std::size_t used = 0;
-  unsigned long long n = 0;
-  try {
-    if (!v->empty() && (*v)[0] != '-') n = std::stoull(*v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (v->empty() || used != v->size()) throw UsageError("--" + name + ": '" + *v + "' is not a non-negative integer");
-  return n;
-}
-
 int runExclusions(const ParsedArgs& args, std::ostream& out) {
   const Model model = loadModel(args.positional[0], loadOptions(args));
   ExclusionOptions options;

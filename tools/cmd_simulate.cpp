@@ -50,20 +50,6 @@ double parsePositive(const ParsedArgs& args, const std::string& name, double fal
   return x[0];
 }
 
-std::size_t parseCount(const ParsedArgs& args, const std::string& name, std::size_t fallback) {
-  const auto v = args.value(name);
-  if (!v) return fallback;
-  std::size_t used = 0;
-  unsigned long long n = 0;
-  try {
-    n = std::stoull(*v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != v->size()) throw UsageError("--" + name + " needs a non-negative integer (got '" + *v + "')");
-  return static_cast<std::size_t>(n);
-}
-
 std::string volumeName(const Model& model, VolumeIndex v) { return v >= 0 ? model.volumes[v].name : std::string(); }
 
 void pairArray(JsonWriter& j, const Model& model, VolumeIndex a, VolumeIndex b) {
