@@ -18,6 +18,7 @@
 #include "sca/pipeline.hpp"
 #include "support/result_table.hpp"
 #include "support/test_support.hpp"
+#include "support/total_potential.hpp"
 
 namespace sca {
 namespace {
@@ -34,34 +35,6 @@ test::CycleState input(const Model& model, const Eigen::VectorXd& q, const Eigen
   return in;
 }
 
-/// E_rep,tot (11) over the n_p closest pairs with the reference distance backend, independently
-/// of the pipeline; `selected` is the closest-pair set of the last call.
-struct TotalPotential {
-  const Model& model;
-  std::unique_ptr<DistanceBackend> distance = makeDistanceBackend("reference", model);
-  std::vector<Eigen::Isometry3d> X_WL = std::vector<Eigen::Isometry3d>(model.kinematics.links.size());
-  std::vector<PairDistance> all = std::vector<PairDistance>(model.checked_pairs.size());
-  std::set<std::size_t> selected{};
-
-  double operator()(const Eigen::VectorXd& q) {
-    computeLinkPoses(model, q, X_WL);
-    distance->computeDistances(X_WL, all);
-    std::vector<std::size_t> order(all.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return all[a].distance < all[b].distance; });
-    order.resize(std::min<std::size_t>(order.size(), model.params.n_p));
-    selected = std::set<std::size_t>(order.begin(), order.end());
-    double E = 0.0;
-    for (const std::size_t k : order) {
-      const auto& pair = model.checked_pairs[k];
-      const core::FieldParameters field{
-          model.params.d_start, std::min(model.volumes[pair.a].F_max, model.volumes[pair.b].F_max)};
-      E += core::repulsivePotential(all[k].distance, field);  // (14)
-    }
-    return E;
-  }
-};
-
 // (12) on the named configurations and seeded perturbations of arms_crossed, q_dot = 0:
 // tau_coll = -dE_rep,tot/dq. Central differences with h = 1e-6 rad; the GJK distances are exact to
 // round-off for these shapes, so round-off ~ 25 N * 1e-15 m / 1e-6 ~ 1e-8 N m and truncation
@@ -71,7 +44,7 @@ TEST(PipelineJustin, AvoidanceTorquesAreTheNegativePotentialGradient) {
   const Model& model = justin();
   reference::ReferencePipeline pipeline(model, PipelineOptions{});
   CycleOutput out = pipeline.makeOutput();
-  TotalPotential E{model};
+  test::TotalPotential E{model, "reference"};
   std::vector<Eigen::VectorXd> configs;
   for (const auto& c : model.configurations) configs.push_back(c.q);
   std::mt19937 rng(37);
@@ -86,21 +59,8 @@ TEST(PipelineJustin, AvoidanceTorquesAreTheNegativePotentialGradient) {
   for (const Eigen::VectorXd& q : configs) {
     pipeline.reset();
     pipeline.step(input(model, q), out);
-    E(q);
-    const std::set<std::size_t> at_q = E.selected;
-    const double h = 1e-6;
-    Eigen::VectorXd grad(model.dof());
     bool switched = false;
-    for (Eigen::Index i = 0; i < model.dof(); ++i) {
-      Eigen::VectorXd qp = q, qm = q;
-      qp[i] += h;
-      qm[i] -= h;
-      const double Ep = E(qp);
-      switched |= E.selected != at_q;
-      const double Em = E(qm);
-      switched |= E.selected != at_q;
-      grad[i] = (Ep - Em) / (2 * h);
-    }
+    const Eigen::VectorXd grad = test::potentialGradient(E, q, 1e-6, &switched);
     if (switched) {
       ++skipped;
       continue;

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "pipeline_test_models.hpp"
+#include "support/total_potential.hpp"
 #include "core/formulas.hpp"
 #include "reference/controller/reference_pipeline.hpp"
 #include "sca/kinematics.hpp"
@@ -238,39 +239,12 @@ TEST(PipelineReference, SingularMassMatrixIsANumericalFailure) {
 // ---------------------------------------------------------------------------------------------
 // Small humanoid: shared torso chain, an immovable post, position-controlled head.
 
-/// E_rep,tot (11) over the n_p closest pairs, computed independently of the pipeline.
-struct TotalPotential {
-  const Model& model;
-  test::SphereDistance distance{model};
-  std::vector<Eigen::Isometry3d> X_WL = std::vector<Eigen::Isometry3d>(model.kinematics.links.size());
-  std::vector<PairDistance> all = std::vector<PairDistance>(model.checked_pairs.size());
-  std::set<std::size_t> selected{};
-
-  double operator()(const Eigen::VectorXd& q) {
-    computeLinkPoses(model, q, X_WL);
-    distance.computeDistances(X_WL, all);
-    std::vector<std::size_t> order(all.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return all[a].distance < all[b].distance; });
-    order.resize(std::min<std::size_t>(order.size(), model.params.n_p));
-    selected = std::set<std::size_t>(order.begin(), order.end());
-    double E = 0.0;
-    for (const std::size_t k : order) {
-      const auto& pair = model.checked_pairs[k];
-      const core::FieldParameters field{
-          model.params.d_start, std::min(model.volumes[pair.a].F_max, model.volumes[pair.b].F_max)};
-      E += core::repulsivePotential(all[k].distance, field);  // (14)
-    }
-    return E;
-  }
-};
-
 /// Seeded configurations of the small humanoid with at least one pair in the field and none
 /// within d_geom.
 std::vector<Eigen::VectorXd> closeConfigurations(const Model& model, int count, std::uint32_t seed) {
   std::mt19937 rng(seed);
   std::vector<Eigen::VectorXd> result;
-  TotalPotential E{model};
+  test::TotalPotential E{model, "test-spheres"};
   while (static_cast<int>(result.size()) < count) {
     const Eigen::VectorXd q = test::randomConfiguration(model, rng);
     E(q);
@@ -296,27 +270,14 @@ TEST(PipelineReference, AvoidanceTorquesAreTheNegativePotentialGradient) {
     model.params.coupled_reflected_mass = coupled;
     ReferencePipeline pipeline(model, sphereOptions());
     CycleOutput out = pipeline.makeOutput();
-    TotalPotential E{model};
+    test::TotalPotential E{model, "test-spheres"};
     int checked = 0, skipped = 0;
     double max_err = 0.0;
     for (const Eigen::VectorXd& q : closeConfigurations(model, 40, 12)) {
       pipeline.reset();
       pipeline.step(input(model, q), out);
-      E(q);
-      const std::set<std::size_t> at_q = E.selected;
-      const double h = 1e-6;
-      Eigen::VectorXd grad(model.dof());
       bool switched = false;
-      for (Eigen::Index i = 0; i < model.dof(); ++i) {
-        Eigen::VectorXd qp = q, qm = q;
-        qp[i] += h;
-        qm[i] -= h;
-        const double Ep = E(qp);
-        switched |= E.selected != at_q;
-        const double Em = E(qm);
-        switched |= E.selected != at_q;
-        grad[i] = (Ep - Em) / (2 * h);
-      }
+      const Eigen::VectorXd grad = test::potentialGradient(E, q, 1e-6, &switched);
       if (switched) {
         ++skipped;
         continue;
@@ -379,7 +340,6 @@ TEST(PipelineReference, ImmovablePointOnTheWorldLink) {
   ReferencePipeline pipeline(model, sphereOptions());
   CycleOutput out = pipeline.makeOutput();
   std::mt19937 rng(3);
-  TotalPotential E{model};
   const VolumeIndex post = *model.findVolume("post");
   int seen = 0;
   for (int trial = 0; trial < 3000 && seen < 10; ++trial) {
