@@ -173,6 +173,13 @@ TEST(Cli, SimulateUsageErrorsAndOutputFiles) {
   EXPECT_NE(header.find(":action"), std::string::npos);
 }
 
+// The campaign's progress bar (tools/cli ProgressBar) is for terminals: none of it in a pipe.
+TEST(Cli, SimulateCampaignDrawsNoProgressBarOffATerminal) {
+  const CliRun r = run("simulate " + model("justin") + " --scenario campaign --count 1 --duration 0.05");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(r.out.find('\r'), std::string::npos) << r.out.substr(0, 300);
+}
+
 TEST(Cli, ExclusionsWritesAnSrdfThatStopsTheBrakeAtZero) {
   const auto dir = sca::test::scratchDir("cli_exclusions");
   const std::string file = (dir / "panda.srdf").string();

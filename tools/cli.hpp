@@ -1,6 +1,7 @@
 #pragma once
 // The `sca` program's small framework: subcommands register themselves (one file each), parse
-// their arguments against a spec, and write JSON through JsonWriter.
+// their arguments against a spec, write JSON through JsonWriter and show long runs' progress
+// with ProgressBar.
 
 #include <chrono>
 #include <cstddef>
