@@ -147,7 +147,8 @@ TEST(Cli, SimulateUsageErrorsAndOutputFiles) {
                                  "simulate " + model("justin") + " --scenario throw --zeta 0,x",
                                  "simulate " + model("justin") + " --scenario throw --energy -1",
                                  "simulate " + model("justin") + " --scenario throw --start nosuchpose",
-                                 "simulate " + model("justin") + " --scenario campaign --count many"}) {
+                                 "simulate " + model("justin") + " --scenario campaign --count many",
+                                 "simulate " + model("justin") + " --scenario campaign --count -1"}) {
     const CliRun r = run(args);
     EXPECT_EQ(r.status, 2) << args << "\n" << r.out;
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << args << "\n" << r.out;
@@ -170,6 +171,13 @@ TEST(Cli, SimulateUsageErrorsAndOutputFiles) {
   EXPECT_EQ(header.rfind("time,kinetic_energy,field_energy,", 0), 0u) << header;
   EXPECT_NE(header.find("left_upper_arm_a|left_elbow:d,"), std::string::npos) << header;
   EXPECT_NE(header.find(":action"), std::string::npos);
+}
+
+// The campaign's progress bar (tools/cli ProgressBar) is for terminals: none of it in a pipe.
+TEST(Cli, SimulateCampaignDrawsNoProgressBarOffATerminal) {
+  const CliRun r = run("simulate " + model("justin") + " --scenario campaign --count 1 --duration 0.05");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(r.out.find('\r'), std::string::npos) << r.out.substr(0, 300);
 }
 
 TEST(Cli, ExclusionsWritesAnSrdfThatStopsTheBrakeAtZero) {
@@ -217,8 +225,7 @@ TEST(Cli, ExclusionsBadArgumentsAndFiles) {
 }
 
 TEST(Cli, InfoSaysWhereTheExclusionsComeFrom) {
-  const auto dir = sca::test::scratchDir("cli_no_srdf") / "panda";
-  std::filesystem::create_directories(dir);
+  const auto dir = sca::test::scratchModelDir("cli_no_srdf", "panda");
   std::filesystem::copy_file(sca::test::modelsDir() / "panda" / "panda.urdf", dir / "panda.urdf");
   const CliRun r = run("info " + dir.string() + " --json");
   ASSERT_EQ(r.status, 0) << r.out;

@@ -3,7 +3,6 @@
 // fractions are known in closed form; determinism by seed, the SRDF round trip, and no brake at
 // q = 0 on every bundled model with its generated exclusions.
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <set>
 #include <string>
@@ -11,7 +10,6 @@
 
 #include <gtest/gtest.h>
 
-#include "sca/errors.hpp"
 #include "sca/exclusions.hpp"
 #include "sca/model_io.hpp"
 #include "sca/pipeline.hpp"
@@ -23,11 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 using Eigen::Vector3d;
 
-Eigen::Isometry3d at(double x, double y, double z) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Vector3d(x, y, z);
-  return X;
-}
+using test::translation;
 
 std::set<std::pair<std::string, std::string>> names(const Model& m, const std::vector<std::pair<LinkIndex, LinkIndex>>& pairs) {
   std::set<std::pair<std::string, std::string>> out;
@@ -38,14 +32,14 @@ std::set<std::pair<std::string, std::string>> names(const Model& m, const std::v
 TEST(AdjacentLinkPairs, FixedChainsAreOneBodyAndGeometryLessLinksJoinTheirNeighbours) {
   test::ModelBuilder b("chain");
   const Vector3d p0 = Vector3d::Zero();
-  const LinkIndex base = b.addLink("base", 0, JointType::kFixed, at(0, 0, 0));      // one body with the world
-  const LinkIndex l1 = b.addLink("l1", base, JointType::kRevolute, at(0, 0, 0.1));
-  const LinkIndex l1a = b.addLink("l1a", l1, JointType::kFixed, at(0, 0, 0.1));     // one body with l1
-  const LinkIndex l2 = b.addLink("l2", l1a, JointType::kRevolute, at(0, 0, 0.1));
-  const LinkIndex w = b.addLink("w", l2, JointType::kRevolute, at(0, 0, 0.1));      // no volume
-  const LinkIndex l3 = b.addLink("l3", w, JointType::kRevolute, at(0, 0, 0));
-  const LinkIndex l4 = b.addLink("l4", l3, JointType::kRevolute, at(0, 0, 0.1));
-  const LinkIndex s = b.addLink("s", base, JointType::kRevolute, at(1, 0, 0));
+  const LinkIndex base = b.addLink("base", 0, JointType::kFixed, translation(0, 0, 0));      // one body with the world
+  const LinkIndex l1 = b.addLink("l1", base, JointType::kRevolute, translation(0, 0, 0.1));
+  const LinkIndex l1a = b.addLink("l1a", l1, JointType::kFixed, translation(0, 0, 0.1));     // one body with l1
+  const LinkIndex l2 = b.addLink("l2", l1a, JointType::kRevolute, translation(0, 0, 0.1));
+  const LinkIndex w = b.addLink("w", l2, JointType::kRevolute, translation(0, 0, 0.1));      // no volume
+  const LinkIndex l3 = b.addLink("l3", w, JointType::kRevolute, translation(0, 0, 0));
+  const LinkIndex l4 = b.addLink("l4", l3, JointType::kRevolute, translation(0, 0, 0.1));
+  const LinkIndex s = b.addLink("s", base, JointType::kRevolute, translation(1, 0, 0));
   for (const LinkIndex l : {base, l1, l1a, l2, l3, l4, s}) b.addVolume("v" + std::to_string(l), l, 0.01, {p0});
   const Model m = b.finish();
   const std::set<std::pair<std::string, std::string>> expected = {
@@ -63,7 +57,7 @@ TEST(AdjacentLinkPairs, AGeometryLessRootConnectsItsChildren) {
   // MoveIt's rule: the world has no volume, so its children are adjacent to each other.
   test::ModelBuilder b("star");
   for (const char* name : {"a", "c"}) {
-    const LinkIndex l = b.addLink(name, 0, JointType::kRevolute, at(0, 0, 0));
+    const LinkIndex l = b.addLink(name, 0, JointType::kRevolute, translation(0, 0, 0));
     b.addVolume(name, l, 0.01, {Vector3d::Zero()});
   }
   const Model m = b.finish();
@@ -80,48 +74,34 @@ TEST(AdjacentLinkPairs, AGeometryLessRootConnectsItsChildren) {
 //   f: revolute about y at (5, 0, 0), sphere r 0.1 at z = 0.5: d(a, f) = 0.5 |cos q| - 0.2, in
 //      contact for |cos q| <= 0.41: a share 1 - (2/pi) acos(0.41) = 0.269 -> checked;
 //   a-c, a-d: never within 1.5 m -> Never with include_never only.
-const char* const kUrdf = R"(<?xml version="1.0"?>
-<robot name="reasons">
-  <link name="base"><collision><origin xyz="0 -5 0"/><geometry><sphere radius="0.01"/></geometry></collision></link>
-  <joint name="ja" type="revolute"><parent link="base"/><child link="a"/><axis xyz="1 0 0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="1" velocity="1"/></joint>
-  <link name="a">
-    <inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
-    <collision><origin xyz="6.15 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.1" length="11.7"/></geometry></collision>
-  </link>
-  <joint name="jb" type="prismatic"><parent link="base"/><child link="b"/><axis xyz="1 0 0"/>
-    <limit lower="0" upper="10" effort="1" velocity="1"/></joint>
-  <link name="b">
-    <inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
-    <collision><geometry><sphere radius="0.1"/></geometry></collision>
-  </link>
-  <joint name="jc" type="revolute"><parent link="base"/><child link="c"/><origin xyz="0 2 0"/><axis xyz="0 0 1"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="1" velocity="1"/></joint>
-  <link name="c">
-    <inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
-    <collision><origin xyz="0.5 0 0"/><geometry><sphere radius="0.1"/></geometry></collision>
-  </link>
-  <joint name="jd" type="revolute"><parent link="base"/><child link="d"/><origin xyz="1 2 0"/><axis xyz="0 0 1"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="1" velocity="1"/></joint>
-  <link name="d">
-    <inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
-    <collision><origin xyz="-0.5 0 0"/><geometry><sphere radius="0.1"/></geometry></collision>
-  </link>
-  <joint name="jf" type="revolute"><parent link="base"/><child link="f"/><origin xyz="5 0 0"/><axis xyz="0 1 0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="1" velocity="1"/></joint>
-  <link name="f">
-    <inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
-    <collision><origin xyz="0 0 0.5"/><geometry><sphere radius="0.1"/></geometry></collision>
-  </link>
-</robot>
-)";
+/// Joint "j<link>" from base to `link` (1 kg, one collision element): `frame` is the joint's
+/// <origin> (if any) and <axis>, `limits` its lower and upper, `collision` the collision element's
+/// <origin> (if any) and <geometry>.
+std::string child(const std::string& link, const std::string& type, const std::string& frame,
+                  const std::string& limits, const std::string& collision) {
+  return "  <joint name=\"j" + link + "\" type=\"" + type + "\"><parent link=\"base\"/><child link=\"" + link +
+         "\"/>" + frame + "\n    <limit " + limits + " effort=\"1\" velocity=\"1\"/></joint>\n  <link name=\"" + link +
+         "\">\n    <inertial><mass value=\"1\"/><inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" "
+         "izz=\"0.01\"/></inertial>\n    <collision>" + collision + "</collision>\n  </link>\n";
+}
+const std::string kTurn = R"(lower="-3.141592653589793" upper="3.141592653589793")";
+const std::string kSphere = R"(<geometry><sphere radius="0.1"/></geometry>)";
+const std::string kUrdf =
+    "<?xml version=\"1.0\"?>\n<robot name=\"reasons\">\n  <link name=\"base\"><collision><origin xyz=\"0 -5 0\"/>"
+    "<geometry><sphere radius=\"0.01\"/></geometry></collision></link>\n" +
+    child("a", "revolute", R"(<axis xyz="1 0 0"/>)", kTurn,
+          R"(<origin xyz="6.15 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.1" length="11.7"/></geometry>)") +
+    child("b", "prismatic", R"(<axis xyz="1 0 0"/>)", R"(lower="0" upper="10")", kSphere) +
+    child("c", "revolute", R"(<origin xyz="0 2 0"/><axis xyz="0 0 1"/>)", kTurn, R"(<origin xyz="0.5 0 0"/>)" + kSphere) +
+    child("d", "revolute", R"(<origin xyz="1 2 0"/><axis xyz="0 0 1"/>)", kTurn, R"(<origin xyz="-0.5 0 0"/>)" + kSphere) +
+    child("f", "revolute", R"(<origin xyz="5 0 0"/><axis xyz="0 1 0"/>)", kTurn, R"(<origin xyz="0 0 0.5"/>)" + kSphere) +
+    "</robot>\n";
 
 class Reasons : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = test::scratchDir(::testing::UnitTest::GetInstance()->current_test_info()->name()) / "reasons";
-    fs::create_directories(dir_);
-    std::ofstream(dir_ / "reasons.urdf") << kUrdf;
+    dir_ = test::scratchModelDir(test::currentTestName(), "reasons");
+    test::writeFile(dir_ / "reasons.urdf", kUrdf);
     model_ = loadModel(dir_);
   }
   LinkIndex link(const std::string& name) const { return *model_.findLink(name); }
@@ -150,8 +130,8 @@ TEST_F(Reasons, WithoutSrdfAdjacentPairsAreExcluded) {
 
 TEST_F(Reasons, AnSrdfAddsToParentChildAdjacency) {
   // The SRDF's reason wins where it names an adjacent pair.
-  std::ofstream(dir_ / "mine.srdf") << R"(<robot name="reasons"><disable_collisions link1="c" link2="d" reason="User"/>
-    <disable_collisions link1="base" link2="f" reason="Never"/></robot>)";
+  test::writeFile(dir_ / "mine.srdf", R"(<robot name="reasons"><disable_collisions link1="c" link2="d" reason="User"/>
+    <disable_collisions link1="base" link2="f" reason="Never"/></robot>)");
   const Model m = loadModel(dir_, LoadOptions{.srdf = dir_ / "mine.srdf"});
   std::map<std::string, int> by_reason;
   for (const auto& e : m.excluded_pairs) ++by_reason[e.reason];
@@ -166,9 +146,9 @@ TEST_F(Reasons, AnSrdfAddsToParentChildAdjacency) {
 TEST(AdjacencyWithAnSrdf, RigidBodyAdjacencyIsTheSrdfsChoice) {
   // l0 - fixed - l1 - revolute - l2: l0-l2 are adjacent as rigid bodies, not as MoveIt links.
   test::ModelBuilder b("fixed_chain");
-  const LinkIndex l0 = b.addLink("l0", 0, JointType::kRevolute, at(0, 0, 0));
-  const LinkIndex l1 = b.addLink("l1", l0, JointType::kFixed, at(0, 0, 0.1));
-  const LinkIndex l2 = b.addLink("l2", l1, JointType::kRevolute, at(0, 0, 0.1));
+  const LinkIndex l0 = b.addLink("l0", 0, JointType::kRevolute, translation(0, 0, 0));
+  const LinkIndex l1 = b.addLink("l1", l0, JointType::kFixed, translation(0, 0, 0.1));
+  const LinkIndex l2 = b.addLink("l2", l1, JointType::kRevolute, translation(0, 0, 0.1));
   for (const LinkIndex l : {l0, l1, l2}) b.addVolume("v" + std::to_string(l), l, 0.01, {Vector3d::Zero()});
   const Model m = b.finish();
   EXPECT_EQ(names(m, adjacentLinkPairs(m)), (std::set<std::pair<std::string, std::string>>{{"l0", "l1"}, {"l0", "l2"}, {"l1", "l2"}}));
@@ -182,12 +162,8 @@ TEST(AdjacencyWithAnSrdf, TheBundledSrdfsKeepTheirCounts) {
 }
 
 TEST_F(Reasons, AMissingSrdfFileIsAModelErrorNamingIt) {
-  try {
-    loadModel(dir_, LoadOptions{.srdf = dir_ / "nosuch.srdf"});
-    FAIL() << "no error";
-  } catch (const ModelError& e) {
-    EXPECT_NE(std::string(e.what()).find("nosuch.srdf"), std::string::npos) << e.what();
-  }
+  const std::string message = test::loadError(dir_, LoadOptions{.srdf = dir_ / "nosuch.srdf"});
+  EXPECT_NE(message.find("nosuch.srdf"), std::string::npos) << message;
 }
 
 TEST_F(Reasons, EachPairGetsTheReasonItsGeometryImplies) {
@@ -285,7 +261,7 @@ TEST(ExclusionsSrdf, LoadModelReadsTheSameExclusionsAndConfigurationsBack) {
   options.samples = 200;
   const ExclusionResult r = computeExclusions(panda, options);
   const fs::path file = test::scratchDir("exclusions_round_trip") / "panda.srdf";
-  std::ofstream(file) << exclusionsSrdf(panda, r);
+  test::writeFile(file, exclusionsSrdf(panda, r));
   const Model back = loadModel(test::modelsDir() / "panda", LoadOptions{.srdf = file});
   std::set<std::tuple<std::string, std::string, std::string>> expected;
   for (const auto& e : r.disabled)
@@ -318,7 +294,7 @@ TEST_P(BundledModel, NoBrakeAtTheZeroConfigurationWithTheGeneratedExclusions) {
   ExclusionOptions options;
   options.samples = 100;
   const fs::path file = test::scratchDir("exclusions_" + GetParam()) / "generated.srdf";
-  std::ofstream(file) << exclusionsSrdf(own, computeExclusions(own, options));
+  test::writeFile(file, exclusionsSrdf(own, computeExclusions(own, options)));
   const Model model = loadModel(dir, LoadOptions{.srdf = file});
   for (const std::string implementation : {"reference", "optimized"}) {
     PipelineOptions po;

@@ -2,6 +2,9 @@
 
 #include "sca/model_io.hpp"
 
+#include <unistd.h>
+
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -154,6 +157,20 @@ Eigen::VectorXd parseVector(const std::string& text, std::int32_t expected_size,
   return Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
 }
 
+std::uint64_t parseCount(const ParsedArgs& args, const std::string& name, std::uint64_t fallback) {
+  const auto v = args.value(name);
+  if (!v) return fallback;
+  std::size_t used = 0;
+  unsigned long long n = 0;
+  try {
+    if (!v->empty() && std::isdigit(static_cast<unsigned char>((*v)[0]))) n = std::stoull(*v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (v->empty() || used != v->size()) throw UsageError("--" + name + ": '" + *v + "' is not a non-negative integer");
+  return n;
+}
+
 Eigen::VectorXd selectConfiguration(const Model& model, const ParsedArgs& args) {
   const auto config = args.value("config");
   const auto q = args.value("q");
@@ -231,6 +248,26 @@ JsonWriter& JsonWriter::value(std::string_view v) {
   }
   out_ << '"';
   return *this;
+}
+
+ProgressBar::ProgressBar(std::string label) : label_(std::move(label)), tty_(isatty(STDERR_FILENO) == 1) {}
+
+void ProgressBar::update(std::size_t done, std::size_t total) {
+  if (!tty_) return;
+  const auto now = Clock::now();
+  if (now - start_ < std::chrono::seconds(1) || (done < total && now - last_ < std::chrono::milliseconds(100))) return;
+  last_ = now;
+  drawn_ = true;
+  constexpr int kWidth = 40;
+  const int filled = total ? static_cast<int>(kWidth * done / total) : kWidth;
+  std::fprintf(stderr, "\r%s [%.*s%*s] %zu/%zu", label_.c_str(), filled, "########################################",
+               kWidth - filled, "", done, total);
+  std::fflush(stderr);
+}
+
+void ProgressBar::finish() {
+  if (drawn_) std::fputc('\n', stderr);
+  drawn_ = false;
 }
 
 JsonWriter& JsonWriter::value(const Eigen::Ref<const Eigen::VectorXd>& v) {

@@ -12,6 +12,7 @@
 
 #include "sca/dynamics.hpp"
 #include "sca/model.hpp"
+#include "sca/model_io.hpp"
 #include "sca/pipeline.hpp"
 
 namespace sca::test {
@@ -22,6 +23,21 @@ inline std::filesystem::path modelsDir() { return std::filesystem::path(SCA_SOUR
 std::vector<std::string> bundledModels();
 /// A scratch directory for one test (created, emptied).
 std::filesystem::path scratchDir(const std::string& name);
+/// scratchDir(name) / model, created: the directory of a model whose files a test writes.
+std::filesystem::path scratchModelDir(const std::string& name, const std::string& model);
+/// The name of the running test (a fixture's scratch directory, one per test).
+std::string currentTestName();
+/// Writes text to file, replacing it: a model file, sidecar or mesh a test makes.
+void writeFile(const std::filesystem::path& file, const std::string& text);
+/// The sca::ModelError message of loadModel(path, options); a test failure, and "", when it loads.
+std::string loadError(const std::filesystem::path& path, const LoadOptions& options = {});
+
+/// The pose of a pure translation by (x, y, z) [m]: a joint frame X_PJ of a hand-built model.
+inline Eigen::Isometry3d translation(double x, double y, double z) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(x, y, z);
+  return X;
+}
 
 /// Builds a Model by hand, link by link, in depth-first order (each new link hangs on an earlier
 /// one). finish() validates it with finalizeModel.
@@ -52,8 +68,8 @@ Inertia randomInertia(std::mt19937& rng);
 /// unlimited).
 Eigen::VectorXd randomConfiguration(const Model& model, std::mt19937& rng);
 
-/// backend.setConfiguration(q, X_WL) with X_WL = computeLinkPoses(model, q): forward kinematics
-/// once, as a cycle runs it (allocates the poses; not for allocation tests).
+/// setDynamicsConfiguration (sca/kinematics.hpp) into poses of its own: forward kinematics once,
+/// as a cycle runs it (allocates the poses; not for allocation tests).
 void setConfiguration(DynamicsBackend& backend, const Model& model, const Eigen::VectorXd& q);
 
 /// The vectors a test owns for one cycle; converts to the views sca::CycleInput takes (the
