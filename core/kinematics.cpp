@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "sca/dynamics.hpp"  // setDynamicsConfiguration
+
 namespace sca {
 
 Eigen::Isometry3d jointMotion(const Joint& joint, double q) {
@@ -78,13 +80,6 @@ void computeLinkPoses(const Model& model, const Eigen::Ref<const Eigen::VectorXd
     X.makeAffine();  // the bottom row [0 0 0 1], whatever the caller's buffer held
   }
 }
-
-}  // namespace sca
-
-// setDynamicsConfiguration: the one function here that needs the dynamics interface.
-#include "sca/dynamics.hpp"
-
-namespace sca {
 
 void setDynamicsConfiguration(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q,
                               std::span<Eigen::Isometry3d> X_WL, DynamicsBackend& dynamics) {

@@ -18,6 +18,12 @@
 namespace sca {
 namespace {
 
+LoadOptions withSrdf(const std::filesystem::path& srdf) {
+  LoadOptions options;
+  options.srdf = srdf;
+  return options;
+}
+
 namespace fs = std::filesystem;
 using Eigen::Vector3d;
 
@@ -132,7 +138,7 @@ TEST_F(Reasons, AnSrdfAddsToParentChildAdjacency) {
   // The SRDF's reason wins where it names an adjacent pair.
   test::writeFile(dir_ / "mine.srdf", R"(<robot name="reasons"><disable_collisions link1="c" link2="d" reason="User"/>
     <disable_collisions link1="base" link2="f" reason="Never"/></robot>)");
-  const Model m = loadModel(dir_, LoadOptions{.srdf = dir_ / "mine.srdf"});
+  const Model m = loadModel(dir_, withSrdf(dir_ / "mine.srdf"));
   std::map<std::string, int> by_reason;
   for (const auto& e : m.excluded_pairs) ++by_reason[e.reason];
   EXPECT_EQ(by_reason, (std::map<std::string, int>{{"Adjacent", 4}, {"Never", 1}, {"User", 1}}));
@@ -162,7 +168,7 @@ TEST(AdjacencyWithAnSrdf, TheBundledSrdfsKeepTheirCounts) {
 }
 
 TEST_F(Reasons, AMissingSrdfFileIsAModelErrorNamingIt) {
-  const std::string message = test::loadError(dir_, LoadOptions{.srdf = dir_ / "nosuch.srdf"});
+  const std::string message = test::loadError(dir_, withSrdf(dir_ / "nosuch.srdf"));
   EXPECT_NE(message.find("nosuch.srdf"), std::string::npos) << message;
 }
 
@@ -262,7 +268,7 @@ TEST(ExclusionsSrdf, LoadModelReadsTheSameExclusionsAndConfigurationsBack) {
   const ExclusionResult r = computeExclusions(panda, options);
   const fs::path file = test::scratchDir("exclusions_round_trip") / "panda.srdf";
   test::writeFile(file, exclusionsSrdf(panda, r));
-  const Model back = loadModel(test::modelsDir() / "panda", LoadOptions{.srdf = file});
+  const Model back = loadModel(test::modelsDir() / "panda", withSrdf(file));
   std::set<std::tuple<std::string, std::string, std::string>> expected;
   for (const auto& e : r.disabled)
     expected.emplace(panda.kinematics.links[e.link_a].name, panda.kinematics.links[e.link_b].name, std::string(toString(e.reason)));
@@ -295,7 +301,7 @@ TEST_P(BundledModel, NoBrakeAtTheZeroConfigurationWithTheGeneratedExclusions) {
   options.samples = 100;
   const fs::path file = test::scratchDir("exclusions_" + GetParam()) / "generated.srdf";
   test::writeFile(file, exclusionsSrdf(own, computeExclusions(own, options)));
-  const Model model = loadModel(dir, LoadOptions{.srdf = file});
+  const Model model = loadModel(dir, withSrdf(file));
   for (const std::string implementation : {"reference", "optimized"}) {
     PipelineOptions po;
     po.implementation = implementation;

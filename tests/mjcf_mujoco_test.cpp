@@ -105,7 +105,9 @@ void compareWithMuJoCo(const fs::path& file, std::uint32_t seed) {
   ASSERT_EQ(static_cast<int>(c.geoms.size()), m->ngeom);
   for (int b = 1; b < m->nbody; ++b) {
     const char* name = mj_id2name(m, mjOBJ_BODY, b);
-    if (name) EXPECT_EQ(c.bodies[b].name, name);
+    if (name) {
+      EXPECT_EQ(c.bodies[b].name, name);
+    }
     EXPECT_EQ(c.bodies[b].weld, m->body_weldid[b]) << c.bodies[b].name;
   }
 
