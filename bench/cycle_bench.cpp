@@ -28,6 +28,7 @@ namespace {
 
 void cycle(benchmark::State& state, const sca::bench::BenchContext& ctx, const sca::PipelineOptions& options) {
   const sca::Model& model = ctx.model;
+  const sca::bench::PinToCurrentCpu pin;  // before the pipeline: a 2-core worker picks another CPU
   std::unique_ptr<sca::Pipeline> pipeline;
   try {
     pipeline = sca::makePipeline(model, options);

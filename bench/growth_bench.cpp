@@ -73,6 +73,7 @@ void growthDistance(benchmark::State& state, const sca::Model* model, const std:
 void growthCycle(benchmark::State& state, const sca::Model* model, const std::string& implementation) {
   sca::PipelineOptions options;
   options.implementation = implementation;
+  const sca::bench::PinToCurrentCpu pin;  // before the pipeline: a 2-core worker picks another CPU
   const auto pipeline = sca::makePipeline(*model, options);
   const Samples s = samples(*model);
   sca::CycleOutput out = pipeline->makeOutput();

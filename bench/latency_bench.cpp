@@ -8,7 +8,7 @@
 // results/latency.md and results/latency.png.
 //
 //   latency_bench [--sca_model=PATH] [--latency_cycles=N] [--latency_flush_cycles=N]
-//                 [--latency_flush_bytes=B] [--latency_out=FILE.json] [--latency_filter=SUBSTRING]
+//                 [--latency_flush_bytes=B] [--latency_out=FILE.json] [--latency_filter=NAME[,NAME...]]
 //                 [--latency_cpu=K]   (pin the cycle thread to CPU K)
 #include <algorithm>
 #include <chrono>
@@ -149,7 +149,7 @@ int main(int argc, char** argv) {
     const std::size_t n = flush ? flush_cycles : cycles;
     if (n == 0) continue;
     for (const auto& p : sca::pipelineImplementations()) {
-      if (!filter.empty() && p.name.find(filter) == std::string::npos) continue;
+      if (!filter.empty() && ("," + filter + ",").find("," + p.name + ",") == std::string::npos) continue;
       runs.push_back(measure(ctx.model, p.name, n, flush, flush_buffer));
       const Run& r = runs.back();
       std::printf("%-18s %-9s %7zu cycles  p50 %8.0f ns  p99 %8.0f ns  p99.9 %8.0f ns  max %9.0f ns  (brakes %zu)\n",

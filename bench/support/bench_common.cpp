@@ -1,5 +1,7 @@
 #include "support/bench_common.hpp"
 
+#include <pthread.h>
+
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -80,6 +82,20 @@ const std::vector<BenchContext>& initialize(int* argc, char** argv) {
 }
 
 const std::vector<BenchContext>& contexts() { return g_contexts; }
+
+PinToCurrentCpu::PinToCurrentCpu() {
+  if (pthread_getaffinity_np(pthread_self(), sizeof(saved_), &saved_) != 0) return;
+  const int cpu = sched_getcpu();
+  if (cpu < 0) return;
+  cpu_set_t here;
+  CPU_ZERO(&here);
+  CPU_SET(cpu, &here);
+  pinned_ = pthread_setaffinity_np(pthread_self(), sizeof(here), &here) == 0;
+}
+
+PinToCurrentCpu::~PinToCurrentCpu() {
+  if (pinned_) pthread_setaffinity_np(pthread_self(), sizeof(saved_), &saved_);
+}
 
 void setCycleCounters(benchmark::State& state) {
   using benchmark::Counter;

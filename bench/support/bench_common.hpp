@@ -6,6 +6,8 @@
 // --sca_model=PATH. --sca_configs=N (default 64) sets the workload size. Both flags go before
 // Google Benchmark's own.
 
+#include <sched.h>
+
 #include <string>
 #include <utility>
 #include <vector>
@@ -38,6 +40,22 @@ void registerPerModel(const std::string& name, Fn fn, Args... args) {
         ->Unit(benchmark::kMicrosecond);
   }
 }
+
+/// Pins the calling thread to the CPU it runs on for the object's lifetime (then restores its
+/// affinity). For the 2-core pipeline, whose worker is pinned to another CPU when it is made:
+/// an unpinned benchmark thread can otherwise migrate onto the worker's CPU, and the two then
+/// spin against each other on one core.
+class PinToCurrentCpu {
+ public:
+  PinToCurrentCpu();
+  ~PinToCurrentCpu();
+  PinToCurrentCpu(const PinToCurrentCpu&) = delete;
+  PinToCurrentCpu& operator=(const PinToCurrentCpu&) = delete;
+
+ private:
+  cpu_set_t saved_;  ///< the previous affinity
+  bool pinned_ = false;
+};
 
 /// Counters for a benchmark whose iteration is one cycle: ns/cycle.
 void setCycleCounters(benchmark::State& state);
