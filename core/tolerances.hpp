@@ -9,9 +9,16 @@ namespace sca::core {
 
 // ---- GJK on the cores (3): the termination rule of both GJKs (van den Bergen 1999).
 /// A separated result's d' is within kGjkAbsTol + kGjkRelTol * d' of the exact d' (above it:
-/// |v| is an upper bound and the loop stops when |v| - lower_bound is below that).
-inline constexpr double kGjkRelTol = 1e-10;        ///< relative, of d'
-inline constexpr double kGjkAbsTol = 1e-12;        ///< [m], absolute floor of the gap test
+/// |v| is an upper bound and the loop stops when |v| - lower_bound is below that). Rounding
+/// level, not 1e-10: the direction e = v / |v| of a face contact is only within
+/// sqrt(2 (|v| - d') / d') of the exact one (v and the nearest point v* both lie in the convex
+/// Minkowski difference, so |v - v*|^2 <= |v|^2 - d'^2). With 1e-10 the two GJKs stopped on
+/// different points of one face and their directions differed by up to 6.2e-6 (Justin's forearm
+/// over the floor, 1 in 100,000 configurations), which the torques would carry. In practice both
+/// GJKs now end on the exact feature (a support point already in the simplex, or no decrease of
+/// |v|): same instruction count along the trajectory (callgrind) as with 1e-10.
+inline constexpr double kGjkRelTol = 1e-15;        ///< relative, of d'
+inline constexpr double kGjkAbsTol = 1e-15;        ///< [m], absolute floor of the gap test
 /// Hulls closer than this count as intersecting and go to the penetration stage (which then
 /// returns a depth ~ 0, so the signed distance stays continuous).
 inline constexpr double kGjkIntersectTol = 1e-12;  ///< [m]

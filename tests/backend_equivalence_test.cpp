@@ -36,7 +36,7 @@ namespace {
 
 using Eigen::Vector3d;
 
-// The tolerance table [m], against "reference" (its own error: GJK stops within 1e-12 + 1e-10 d',
+// The tolerance table [m], against "reference" (its own error: GJK stops within 1e-15 + 1e-15 d',
 // EPA within 1e-9; tests/equivalence_distance_test.cpp). Measured maxima: results/
 // backend_equivalence.md (long run, 100,000 configurations per model); each bound is the
 // measured worst over all four models with a margin of 2-10x. Over-estimates are held to

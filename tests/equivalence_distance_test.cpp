@@ -35,8 +35,8 @@ const std::map<std::string, Tolerance> kTolerance = {
     // the difference is rounding only. Points/direction of near-parallel segments are
     // ill-conditioned (the closest pair moves by ~eps / sin^2(angle)), hence the looser bound.
     {"closed-form", {1e-12, 1e-9, 1e-9}},
-    // Hull GJK: same termination rule and tolerances as the reference, another sub-algorithm
-    // (Voronoi regions vs. Johnson's backup procedure): both stop within 1e-10 relative.
+    // Hull GJK: same termination rule and tolerances as the reference (core/tolerances.hpp, at
+    // rounding level), another sub-algorithm (Voronoi regions vs. Johnson's backup procedure).
     {"gjk", {1e-10, 1e-8, 1e-8}},
     // Penetrating cores: same EPA as the reference, seeded from the same tetrahedron.
     {"penetrating", {1e-9, 1e-8, 1e-8}},
@@ -144,10 +144,14 @@ TEST_P(DistanceEquivalence, MatchesReferenceOnSeededConfigurations) {
       const bool non_unique = e_p > tol.point_m && validWitnesses(model, vp, X_WL, o, tol.point_m);
       if (non_unique) e_p = 0.0;  // non-unique pair
       const double e_e = (r.e_W - o.e_W).norm();
-      // Two valid witness pairs of (nearly) parallel segments ~1 m apart may differ in direction
-      // by ~(point tolerance) / d' (Baxter long run: 7.6e-9): their own, looser bound, reported apart.
+      // Two valid witness pairs of (nearly) parallel features: the nearest point v* of the
+      // Minkowski difference is unique, but computing it from a thin simplex of nearly parallel
+      // faces amplifies rounding, and two CSO points within delta of d' differ in direction by up
+      // to sqrt(2 delta / d') each (core/tolerances.hpp). Baxter's forearm vs gripper fingers
+      // (d' = 0.21 m, distances equal to 7e-15): 6.2e-7 in the long run. Their own, looser bound,
+      // reported apart; such pairs are beyond d_start there (no force).
       Worst& w = worst()[GetParam() + " " + type + (non_unique ? " non-unique" : "")];
-      double direction_tol = non_unique ? 1e-7 : tol.direction;
+      double direction_tol = non_unique ? 1e-6 : tol.direction;
       // e = (p_b - p_a) / d' for separated cores: witness points that agree within the point
       // tolerance imply directions within 2 * point tolerance / d', which exceeds the direction
       // bound where the cores are close (iCub's fitted hips, d' ~ 2-5 cm: 4.1e-7 measured).

@@ -31,7 +31,7 @@ struct Tolerance {
   double distance_m, point_m, direction;
 };
 const std::map<std::string, Tolerance> kTolerance = {
-    // GJK stops at |v| - lower <= kGjkAbsTol + kGjkRelTol d' (1e-12 + 1e-10 d'), O(1 m) inputs.
+    // GJK stops at |v| - lower <= kGjkAbsTol + kGjkRelTol d' (1e-15 + 1e-15 d'), O(1 m) inputs.
     // Points: exact once the final simplex is the right feature; 1e-9 covers rounding in the
     // barycentric solve of thin (near-degenerate) simplices.
     {"separated", {1e-10, 1e-9, 1e-9}},

@@ -19,7 +19,7 @@ namespace {
 using Eigen::Vector3d;
 
 // Optimality of witness points: conditions hold to a few rounding steps of O(1 m) inputs, plus
-// the GJK / EPA stopping tolerances (1e-12 m absolute, 1e-10 relative).
+// the GJK / EPA stopping tolerances (core/tolerances.hpp).
 constexpr double kOptimalityTol = 1e-9;
 
 // A random hull of 1-8 points around `centre`; kind selects degenerate layouts.
