@@ -1,9 +1,16 @@
 // Dynamics/<backend>: computeLinkPoses (2) + setConfiguration + massMatrix (18) + gravityTorques (32) on the standard
 // workload's configurations (bench_common), for every registered dynamics backend, in one run.
 // Jacobians/<backend>: computeLinkPoses + setConfiguration + one point Jacobian (19) per link.
+// DynamicsFactored/<impl>: exactly M (18) + its factorization + g (32) from link poses computed
+// once per configuration outside the timed region (no kinematics, no dense copy of M), issue 11's
+// "<= 2 us" stage. reference: setConfiguration + massMatrix + Eigen LLT + gravityTorques;
+// optimized: setConfiguration (TreeDynamics::update: CRBA, tree-sparse L^T L, g in one pass) +
+// gravityTorques.
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <Eigen/Cholesky>
 
 #include "sca/dynamics.hpp"
 #include "sca/kinematics.hpp"
@@ -70,6 +77,39 @@ void jacobians(benchmark::State& state, const sca::bench::BenchContext& ctx, con
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
+/// The link poses of every workload configuration, computed once (outside the timed region).
+std::vector<std::vector<Eigen::Isometry3d>> workloadPoses(const sca::bench::BenchContext& ctx) {
+  std::vector<std::vector<Eigen::Isometry3d>> poses(ctx.configurations.size(),
+                                                    std::vector<Eigen::Isometry3d>(ctx.model.kinematics.links.size()));
+  for (std::size_t k = 0; k < poses.size(); ++k) sca::computeLinkPoses(ctx.model, ctx.configurations[k], poses[k]);
+  return poses;
+}
+
+void factoredMassAndGravity(benchmark::State& state, const sca::bench::BenchContext& ctx, const std::string& impl) {
+  const auto n = ctx.model.dof();
+  auto backend = make(state, ctx.model, impl);
+  if (!backend) return;
+  const auto poses = workloadPoses(ctx);
+  const bool dense = impl != "optimized";  // the optimized backend factors inside setConfiguration
+  Eigen::MatrixXd M(n, n);
+  Eigen::VectorXd g(n);
+  Eigen::LLT<Eigen::MatrixXd> llt(n);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const std::size_t c = k++ % poses.size();
+    backend->setConfiguration(ctx.configurations[c], poses[c]);
+    if (dense) {
+      backend->massMatrix(M);
+      llt.compute(M);
+      benchmark::DoNotOptimize(llt.matrixLLT().data());
+    }
+    backend->gravityTorques(g);
+    benchmark::DoNotOptimize(g.data());
+    benchmark::ClobberMemory();
+  }
+  setDofCounters(state, n);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -78,6 +118,8 @@ int main(int argc, char** argv) {
     sca::bench::registerPerModel("Dynamics/" + b.name, massAndGravity, b.name);
   for (const auto& b : sca::dynamicsBackends())
     sca::bench::registerPerModel("Jacobians/" + b.name, jacobians, b.name);
+  for (const char* impl : {"reference", "optimized"})
+    sca::bench::registerPerModel(std::string("DynamicsFactored/") + impl, factoredMassAndGravity, std::string(impl));
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;
