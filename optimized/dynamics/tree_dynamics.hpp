@@ -69,24 +69,36 @@ class TreeDynamics {
   struct Motion {
     Eigen::Vector3d angular, linear;
   };
-  /// Rigid-body inertia about O in world coordinates (Featherstone Ch. 2): mass, first moment
-  /// h = m c, rotational inertia about O.
-  struct SpatialInertia {
-    double mass;
-    Eigen::Vector3d h;
-    Eigen::Matrix3d I_O;
-  };
-  /// A merged body in its own frame B (the frame of the movable joint's child link).
+  /// A merged body in its own frame B (the frame of the movable joint's child link); plain
+  /// numbers so that update() reads them without Eigen temporaries.
   struct Body {
-    LinkIndex link;          ///< the link whose frame is B
-    JointType type;          ///< revolute or prismatic
-    Eigen::Vector3d axis_B;  ///< joint axis in B (= in J)
+    LinkIndex link;   ///< the link whose frame is B
+    bool revolute;    ///< revolute, else prismatic
+    double axis_B[3]; ///< joint axis in B (= in J)
     double mass;
-    Eigen::Vector3d p_B_com;
-    Eigen::Matrix3d I_com_B;  ///< about the COM, B's axes
+    double c_B[3];    ///< COM in B
+    double I_B[6];    ///< rotational inertia about the COM, B's axes: xx yy zz xy xz yz
   };
-  /// Row k entry for column j (j on the path of k, m steps up): row_[k] + m.
-  bool factorRows();
+  /// Composite rigid-body inertia about O in W (Featherstone Ch. 2): mass, first moment h = m c,
+  /// rotational inertia about O as a symmetric 3x3 in 6 numbers (xx yy zz xy xz yz).
+  struct Composite {
+    double mass;
+    double h[3];
+    double I[6];
+  };
+  /// Row k of L from row k of H (in L_ on entry) and the finished rows of k's descendants.
+  bool factorRow(std::int32_t k);
+  /// update(), built twice: plain x86-64 and AVX2 + FMA; the constructor picks by the CPU.
+  template <bool kFma>
+  bool updateImpl(std::span<const Eigen::Isometry3d> X_WL);
+  template <int W, bool kFma>
+  bool rowKernel(std::int32_t k, const double (&F)[6]);
+  static bool updateScalar(TreeDynamics& t, std::span<const Eigen::Isometry3d> X_WL);
+  static bool updateAvx2Fma(TreeDynamics& t, std::span<const Eigen::Isometry3d> X_WL);
+  /// Entries readable (and, in the row kernels, writable) past a row's end.
+  static constexpr std::int32_t kRowPad = 16;
+
+  bool (*update_kernel_)(TreeDynamics&, std::span<const Eigen::Isometry3d>) = nullptr;
 
   std::int32_t dof_ = 0;
   Eigen::Vector3d gravity_W_;
@@ -95,12 +107,16 @@ class TreeDynamics {
   std::vector<std::int32_t> depth_;       ///< path length of dof k (k itself included)
   std::vector<std::int32_t> row_;         ///< per dof: start of its row in H_ / L_ (+1 entry)
   std::vector<std::int32_t> row_cols_;    ///< per row entry: the column (dof) it stands for
+  /// Per dof k (+1): range in desc_rows_ of k's descendants i, each as the index in L_ of
+  /// L(i, k): row i from there on holds L(i, j) for j = k and its ancestors, in row k's order.
+  std::vector<std::int32_t> desc_begin_;
+  std::vector<std::int32_t> desc_rows_;
   std::vector<std::int32_t> link_path_;   ///< per link (+1): range in path_
   std::vector<std::int32_t> path_;
 
   // Per cycle.
   std::vector<Motion> S_;
-  std::vector<SpatialInertia> I_comp_;
+  std::vector<Composite> I_comp_;
   std::vector<double> H_;  ///< rows of M along the support paths
   std::vector<double> L_;  ///< the same rows of L (M = L^T L)
   Eigen::VectorXd g_;
