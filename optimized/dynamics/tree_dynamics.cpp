@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace sca::optimized {
 
@@ -49,8 +50,8 @@ TreeDynamics::TreeDynamics(const Model& model) : dof_(model.dof()), gravity_W_(m
     const Eigen::Vector3d c = b.mass > 0.0 ? Eigen::Vector3d(h_B[i] / b.mass) : Eigen::Vector3d::Zero();
     const Eigen::Matrix3d I = I_Bo[i] - b.mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
     for (int r = 0; r < 3; ++r) b.c_B[r] = c[r];
-    const double I6[6] = {I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)};
-    std::copy(I6, I6 + 6, b.I_B);
+    for (int r = 0; r < 3; ++r)
+      for (int q = 0; q < 3; ++q) b.I_B[3 * r + q] = 0.5 * (I(r, q) + I(q, r));
   }
   // Rows along the support paths, laid out from dof n-1 down to 0 so that the row after row k in
   // memory is row k-1, which the backward pass writes later: a row kernel may store up to
@@ -80,7 +81,7 @@ TreeDynamics::TreeDynamics(const Model& model) : dof_(model.dof()), gravity_W_(m
     for (std::int32_t j = dof_above[l]; j != -1; j = lambda_[j]) path_.push_back(j);
   }
   link_path_[links] = static_cast<std::int32_t>(path_.size());
-  S_.resize(static_cast<std::size_t>(dof_));
+  S_.assign(8 * static_cast<std::size_t>(dof_), 0.0);
   I_comp_.resize(static_cast<std::size_t>(dof_));
   H_.assign(row_entries + kRowPad, 0.0);
   L_.assign(row_entries + kRowPad, 0.0);
@@ -90,144 +91,163 @@ TreeDynamics::TreeDynamics(const Model& model) : dof_(model.dof()), gravity_W_(m
 
 namespace {
 
-/// a * b + c, fused where the kernel is built for FMA (one rounding, same value to 1 ulp).
-template <bool kFma>
-[[gnu::always_inline]] inline double mulAdd(double a, double b, double c) {
-  if constexpr (kFma) return __builtin_fma(a, b, c);
-  else return a * b + c;
+// GCC vector extensions: 4 doubles, one ymm register where built for AVX2, two xmm otherwise.
+using v4d = double __attribute__((vector_size(32)));
+using v4i = std::int64_t __attribute__((vector_size(32)));
+
+[[gnu::always_inline]] inline v4d load4(const double* p) {
+  v4d v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+[[gnu::always_inline]] inline void store4(double* p, v4d v) { std::memcpy(p, &v, sizeof v); }
+[[gnu::always_inline]] inline v4d splat(double x) { return v4d{x, x, x, x}; }
+/// x cross y in lanes 0..2; lane 3 is x3 y3 - x3 y3 (0 wherever one of them is 0).
+[[gnu::always_inline]] inline v4d cross(v4d x, v4d y) {
+  const v4i yzx = {1, 2, 0, 3}, zxy = {2, 0, 1, 3};
+  return __builtin_shuffle(x, yzx) * __builtin_shuffle(y, zxy) - __builtin_shuffle(x, zxy) * __builtin_shuffle(y, yzx);
+}
+/// The lane sums of four vectors: [sum t0, sum t1, sum t2, sum t3].
+[[gnu::always_inline]] inline v4d sums(v4d t0, v4d t1, v4d t2, v4d t3) {
+  const v4i lo = {0, 4, 2, 6}, hi = {1, 5, 3, 7}, first = {0, 1, 4, 5}, second = {2, 3, 6, 7};
+  const v4d a = __builtin_shuffle(t0, t1, lo) + __builtin_shuffle(t0, t1, hi);  // t0 01, t1 01, t0 23, t1 23
+  const v4d b = __builtin_shuffle(t2, t3, lo) + __builtin_shuffle(t2, t3, hi);
+  return __builtin_shuffle(a, b, first) + __builtin_shuffle(a, b, second);
 }
 
 }  // namespace
 
-/// Row k of the backward pass: H_kj = S_j^T F for the d entries of k's path (18), then L's row
-/// (factorRow's pull form). W > 0: a fixed width of W >= d entries held in registers, loads and
-/// stores W wide (the padding and the row layout make that safe, see the constructor); W = 0:
-/// any depth, loops to d.
-template <int W, bool kFma>
-[[gnu::always_inline]] inline bool TreeDynamics::rowKernel(std::int32_t k, const double (&F)[6]) {
+/// Row k of the backward pass: H_kj = S_j^T F for the d entries of k's path (18), F = I^c_k S_k
+/// as [F_n 0 F_f 0], then L's row (factorRow's pull form). W > 0: a fixed width W >= d held in
+/// registers, every load and store W wide (the padding and the row layout make that safe, see
+/// the constructor); W = 0: any depth, loops to d.
+template <int W>
+[[gnu::always_inline]] inline bool TreeDynamics::rowKernel(std::int32_t k, const double* F) {
   const std::int32_t r = row_[k];
-  const std::int32_t d = depth_[k];
-  const std::int32_t n = W > 0 ? W : d;
   const std::int32_t* const __restrict cols = row_cols_.data() + r;
-  const Motion* const __restrict S = S_.data();
+  const double* const __restrict S = S_.data();
   double* const __restrict H = H_.data() + r;
   double* const __restrict L = L_.data() + r;
-  double acc_fixed[W > 0 ? W : 1];
-  double* const __restrict acc = W > 0 ? acc_fixed : L;
-  for (std::int32_t m = 0; m < n; ++m) {
-    const double* const S_j = S[cols[m]].angular.data();  // [w; v] contiguous
-    double H_kj = S_j[0] * F[0];
-    for (int e = 1; e < 6; ++e) H_kj = mulAdd<kFma>(S_j[e], F[e], H_kj);
-    H[m] = H_kj;
-    acc[m] = H_kj;
-  }
-  // Featherstone RBDA Table 6.3 (LTL) with the updates pulled instead of pushed: row k of L is
-  // (H_k - sum over the descendants i of L_ik L_i,path_k) / L_kk, L_kk = sqrt of the pivot. The
-  // descendants' rows are final (k = n-1 ... 0) and each holds k's path contiguously from L_ik.
   const double* const L_all = L_.data();
+  const std::int32_t* const desc_begin = desc_rows_.data() + desc_begin_[k];
   const std::int32_t* const desc_end = desc_rows_.data() + desc_begin_[k + 1];
-  for (const std::int32_t* e = desc_rows_.data() + desc_begin_[k]; e != desc_end; ++e) {
-    const double* const __restrict L_i = L_all + *e;  // L_i[m] = L(i, path_k[m])
-    const double minus_l_ik = -L_i[0];
-    for (std::int32_t m = 0; m < n; ++m) acc[m] = mulAdd<kFma>(minus_l_ik, L_i[m], acc[m]);
+  if constexpr (W > 0) {
+    constexpr int kV = W / 4;
+    const v4d F_n = load4(F), F_f = load4(F + 4);
+    v4d acc[kV];
+#pragma GCC unroll 4
+    for (int q = 0; q < kV; ++q) {
+      v4d t[4];
+      for (int e = 0; e < 4; ++e) {
+        const double* const S_j = S + 8 * cols[4 * q + e];
+        t[e] = load4(S_j) * F_n + load4(S_j + 4) * F_f;
+      }
+      acc[q] = sums(t[0], t[1], t[2], t[3]);
+      store4(H + 4 * q, acc[q]);
+    }
+    // Featherstone RBDA Table 6.3 (LTL) with the updates pulled instead of pushed: row k of L is
+    // (H_k - sum over the descendants i of L_ik L_i,path_k) / L_kk, L_kk = sqrt of the pivot.
+    // The descendants' rows are final (k = n-1 ... 0); each holds k's path contiguously from L_ik.
+    for (const std::int32_t* e = desc_begin; e != desc_end; ++e) {
+      const double* const __restrict L_i = L_all + *e;  // L_i[m] = L(i, path_k[m])
+      const v4d minus_l_ik = splat(-L_i[0]);
+#pragma GCC unroll 4
+      for (int q = 0; q < kV; ++q) acc[q] += minus_l_ik * load4(L_i + 4 * q);
+    }
+    const double h_kk = acc[0][0];
+    if (!(h_kk > 0.0) || !std::isfinite(h_kk)) return false;
+    const double l_kk = std::sqrt(h_kk);
+    const v4d inv = splat(1.0 / l_kk);
+#pragma GCC unroll 4
+    for (int q = 0; q < kV; ++q) store4(L + 4 * q, acc[q] * inv);
+    L[0] = l_kk;
+    return true;
+  } else {
+    const std::int32_t d = depth_[k];
+    for (std::int32_t m = 0; m < d; ++m) {
+      const double* const S_j = S + 8 * cols[m];
+      double H_kj = 0.0;
+      for (int e = 0; e < 8; ++e) H_kj += S_j[e] * F[e];
+      H[m] = L[m] = H_kj;
+    }
+    return factorRow(k);
   }
-  const double h_kk = acc[0];
-  if (!(h_kk > 0.0) || !std::isfinite(h_kk)) return false;
-  const double l_kk = std::sqrt(h_kk);
-  const double inv = 1.0 / l_kk;
-  for (std::int32_t m = 0; m < n; ++m) L[m] = acc[m] * inv;
-  L[0] = l_kk;
-  return true;
 }
 
-template <bool kFma>
 [[gnu::always_inline]] inline bool TreeDynamics::updateImpl(std::span<const Eigen::Isometry3d> X_WL) {
-  // Motion subspaces and each body's own inertia about O, in W.
+  const v4d e_x = {1, 0, 0, 0}, e_y = {0, 1, 0, 0}, e_z = {0, 0, 1, 0}, e_w = {0, 0, 0, 1};
+  // Motion subspaces and each body's own inertia about O, in W (4-wide columns).
   for (std::int32_t k = 0; k < dof_; ++k) {
     const Body& b = bodies_[k];
-    const double* const X = X_WL[b.link].data();  // 4x4 column-major: R = X[0..2 | 4..6 | 8..10], p = X[12..14]
-    const double R[3][3] = {{X[0], X[4], X[8]}, {X[1], X[5], X[9]}, {X[2], X[6], X[10]}};
-    const double p[3] = {X[12], X[13], X[14]};
-    double a[3], c[3];  // the joint's rotation leaves its axis fixed: a = R axis_B; COM c = X_WB c_B
-    for (int r = 0; r < 3; ++r) {
-      a[r] = R[r][0] * b.axis_B[0] + R[r][1] * b.axis_B[1] + R[r][2] * b.axis_B[2];
-      c[r] = R[r][0] * b.c_B[0] + R[r][1] * b.c_B[1] + R[r][2] * b.c_B[2] + p[r];
-    }
-    Motion& S = S_[k];
+    const double* const X = X_WL[b.link].data();  // 4x4 column-major [R p; 0 1]
+    const v4d R0 = load4(X), R1 = load4(X + 4), R2 = load4(X + 8), p = load4(X + 12);  // lane 3: 0 0 0 1
+    // The joint's rotation leaves its axis fixed: a = R axis_B; COM c = X_WB c_B.
+    const v4d a = R0 * splat(b.axis_B[0]) + R1 * splat(b.axis_B[1]) + R2 * splat(b.axis_B[2]);
+    const v4d c = R0 * splat(b.c_B[0]) + R1 * splat(b.c_B[1]) + R2 * splat(b.c_B[2]) + p;  // lane 3: 1
+    double* const S = S_.data() + 8 * k;
     if (b.revolute) {  // S = [a; p x a]
-      S.angular = {a[0], a[1], a[2]};
-      S.linear = {p[1] * a[2] - p[2] * a[1], p[2] * a[0] - p[0] * a[2], p[0] * a[1] - p[1] * a[0]};
+      store4(S, a);
+      store4(S + 4, cross(p, a));
     } else {  // S = [0; a]
-      S.angular.setZero();
-      S.linear = {a[0], a[1], a[2]};
+      store4(S, v4d{});
+      store4(S + 4, a);
     }
     // Featherstone Ch. 2, parallel-axis theorem: I_O = R Ic R^T + m (c.c 1 - c c^T), h = m c.
-    const double* const Ic = b.I_B;  // xx yy zz xy xz yz
-    const double Icm[3][3] = {{Ic[0], Ic[3], Ic[4]}, {Ic[3], Ic[1], Ic[5]}, {Ic[4], Ic[5], Ic[2]}};
-    double T[3][3];  // R Ic
-    for (int r = 0; r < 3; ++r)
-      for (int q = 0; q < 3; ++q) T[r][q] = R[r][0] * Icm[0][q] + R[r][1] * Icm[1][q] + R[r][2] * Icm[2][q];
-    const auto RIcRt = [&](int r, int q) { return T[r][0] * R[q][0] + T[r][1] * R[q][1] + T[r][2] * R[q][2]; };
+    const double* const Ic = b.I_B;
+    const v4d T0 = R0 * splat(Ic[0]) + R1 * splat(Ic[3]) + R2 * splat(Ic[6]);  // columns of R Ic
+    const v4d T1 = R0 * splat(Ic[1]) + R1 * splat(Ic[4]) + R2 * splat(Ic[7]);
+    const v4d T2 = R0 * splat(Ic[2]) + R1 * splat(Ic[5]) + R2 * splat(Ic[8]);
     const double m = b.mass;
-    const double mc[3] = {m * c[0], m * c[1], m * c[2]};
+    const v4d c3 = c - e_w;
+    const v4d mc = splat(m) * c3;
+    const double mcc = m * (c3[0] * c3[0] + c3[1] * c3[1] + c3[2] * c3[2]);
     Composite& I = I_comp_[k];
-    I.mass = m;
-    I.h[0] = mc[0];
-    I.h[1] = mc[1];
-    I.h[2] = mc[2];
-    I.I[0] = RIcRt(0, 0) + mc[1] * c[1] + mc[2] * c[2];
-    I.I[1] = RIcRt(1, 1) + mc[0] * c[0] + mc[2] * c[2];
-    I.I[2] = RIcRt(2, 2) + mc[0] * c[0] + mc[1] * c[1];
-    I.I[3] = RIcRt(0, 1) - mc[0] * c[1];
-    I.I[4] = RIcRt(0, 2) - mc[0] * c[2];
-    I.I[5] = RIcRt(1, 2) - mc[1] * c[2];
+    store4(I.I + 0, T0 * splat(X[0]) + T1 * splat(X[4]) + T2 * splat(X[8]) - mc * splat(c3[0]) + e_x * splat(mcc));
+    store4(I.I + 4, T0 * splat(X[1]) + T1 * splat(X[5]) + T2 * splat(X[9]) - mc * splat(c3[1]) + e_y * splat(mcc));
+    store4(I.I + 8, T0 * splat(X[2]) + T1 * splat(X[6]) + T2 * splat(X[10]) - mc * splat(c3[2]) + e_z * splat(mcc));
+    store4(I.h_m, splat(m) * c);  // [m c; m]
   }
-  const double ng[3] = {-gravity_W_[0], -gravity_W_[1], -gravity_W_[2]};  // a_0 = [0; -g_W] (§5.3)
+  const v4d minus_g = {-gravity_W_[0], -gravity_W_[1], -gravity_W_[2], 0.0};  // a_0 = [0; -g_W] (§5.3)
   for (std::int32_t k = dof_ - 1; k >= 0; --k) {
     // CRBA row k (§6.2): I^c_k is complete (every descendant has a higher index).  (18)
-    const Composite& Ic = I_comp_[k];
-    const double* const w = S_[k].angular.data();
-    const double* const v = S_[k].linear.data();
-    const double* const h = Ic.h;
-    const double* const J = Ic.I;
-    const double F[6] = {  // I^c S = [I_O w + h x v; m v + w x h]
-        J[0] * w[0] + J[3] * w[1] + J[4] * w[2] + h[1] * v[2] - h[2] * v[1],
-        J[3] * w[0] + J[1] * w[1] + J[5] * w[2] + h[2] * v[0] - h[0] * v[2],
-        J[4] * w[0] + J[5] * w[1] + J[2] * w[2] + h[0] * v[1] - h[1] * v[0],
-        Ic.mass * v[0] + w[1] * h[2] - w[2] * h[1],
-        Ic.mass * v[1] + w[2] * h[0] - w[0] * h[2],
-        Ic.mass * v[2] + w[0] * h[1] - w[1] * h[0]};
+    Composite& Ic = I_comp_[k];
+    const v4d I0 = load4(Ic.I), I1 = load4(Ic.I + 4), I2 = load4(Ic.I + 8), h_m = load4(Ic.h_m);
+    const double m = h_m[3];
+    const v4d w = load4(S_.data() + 8 * k), v = load4(S_.data() + 8 * k + 4);  // lanes 3: 0
+    // I^c S = [I_O w + h x v; m v + w x h] (lanes 3: 0, the crosses meet v3 = w3 = 0).
+    alignas(32) double F[8];
+    store4(F, I0 * splat(w[0]) + I1 * splat(w[1]) + I2 * splat(w[2]) + cross(h_m, v));
+    store4(F + 4, splat(m) * v + cross(w, h_m));
     bool ok;
     switch ((depth_[k] + 3) / 4) {  // fixed widths up to depth 16 (the bundled robots: 13)
-      case 1: ok = rowKernel<4, kFma>(k, F); break;
-      case 2: ok = rowKernel<8, kFma>(k, F); break;
-      case 3: ok = rowKernel<12, kFma>(k, F); break;
-      case 4: ok = rowKernel<16, kFma>(k, F); break;
-      default: ok = rowKernel<0, kFma>(k, F); break;
+      case 1: ok = rowKernel<4>(k, F); break;
+      case 2: ok = rowKernel<8>(k, F); break;
+      case 3: ok = rowKernel<12>(k, F); break;
+      case 4: ok = rowKernel<16>(k, F); break;
+      default: ok = rowKernel<0>(k, F); break;
     }
     if (!ok) return false;
     // g_k = S_k^T I^c_k a_0 = w . (h x a_0) + v . (m a_0).  (10), (32)
-    g_[k] = w[0] * (h[1] * ng[2] - h[2] * ng[1]) + w[1] * (h[2] * ng[0] - h[0] * ng[2]) +
-            w[2] * (h[0] * ng[1] - h[1] * ng[0]) + Ic.mass * (v[0] * ng[0] + v[1] * ng[1] + v[2] * ng[2]);
+    const v4d g_terms = w * cross(h_m, minus_g) + splat(m) * v * minus_g;
+    g_[k] = (g_terms[0] + g_terms[1]) + g_terms[2];
     if (lambda_[k] >= 0) {  // composite of the parent (§6.2): a plain sum in absolute coordinates
       Composite& P = I_comp_[lambda_[k]];
-      P.mass += Ic.mass;
-      for (int e = 0; e < 3; ++e) P.h[e] += h[e];
-      for (int e = 0; e < 6; ++e) P.I[e] += J[e];
+      store4(P.I, load4(P.I) + I0);
+      store4(P.I + 4, load4(P.I + 4) + I1);
+      store4(P.I + 8, load4(P.I + 8) + I2);
+      store4(P.h_m, load4(P.h_m) + h_m);
     }
   }
   return g_.allFinite();
 }
 
-bool TreeDynamics::updateScalar(TreeDynamics& t, std::span<const Eigen::Isometry3d> X_WL) {
-  return t.updateImpl<false>(X_WL);
-}
+bool TreeDynamics::updateScalar(TreeDynamics& t, std::span<const Eigen::Isometry3d> X_WL) { return t.updateImpl(X_WL); }
 
 // The same code built for AVX2 + FMA (chosen at run time in the constructor, as the distance
-// kernels are): the fixed-width row loops become 4-wide vector operations.
-__attribute__((target("avx2,fma"))) bool TreeDynamics::updateAvx2Fma(TreeDynamics& t,
-                                                                      std::span<const Eigen::Isometry3d> X_WL) {
-  return t.updateImpl<true>(X_WL);
+// kernels are): the 4-wide vectors become ymm registers and a * b + c is fused (one rounding).
+__attribute__((target("avx2,fma"), optimize("fp-contract=fast"))) bool TreeDynamics::updateAvx2Fma(
+    TreeDynamics& t, std::span<const Eigen::Isometry3d> X_WL) {
+  return t.updateImpl(X_WL);
 }
 
 bool TreeDynamics::factorize(const Eigen::MatrixXd& M) {
@@ -273,7 +293,8 @@ double TreeDynamics::projectedJacobian(LinkIndex link, const Eigen::Vector3d& p_
   const Eigen::Vector3d p_x_e = p_W.cross(e_W);
   double d_dot = 0.0;
   for (const std::int32_t j : path(link)) {
-    const double J_j = e_W.dot(S_[j].linear) + p_x_e.dot(S_[j].angular);
+    const double* const S_j = S_.data() + 8 * j;
+    const double J_j = e_W.dot(Eigen::Map<const Eigen::Vector3d>(S_j + 4)) + p_x_e.dot(Eigen::Map<const Eigen::Vector3d>(S_j));
     J[j] = J_j;
     d_dot += J_j * qd[j];
   }
@@ -282,7 +303,10 @@ double TreeDynamics::projectedJacobian(LinkIndex link, const Eigen::Vector3d& p_
 
 void TreeDynamics::pointJacobian(LinkIndex link, const Eigen::Vector3d& p_W, Eigen::Ref<Eigen::Matrix3Xd> J_W) const {
   J_W.setZero();
-  for (const std::int32_t j : path(link)) J_W.col(j) = S_[j].linear + S_[j].angular.cross(p_W);  // (19)
+  for (const std::int32_t j : path(link)) {  // (19): v_j + w_j x p
+    const double* const S_j = S_.data() + 8 * j;
+    J_W.col(j) = Eigen::Map<const Eigen::Vector3d>(S_j + 4) + Eigen::Map<const Eigen::Vector3d>(S_j).cross(p_W);
+  }
 }
 
 double TreeDynamics::inverseMass(LinkIndex link, const Eigen::VectorXd& J, Eigen::VectorXd& x) const {

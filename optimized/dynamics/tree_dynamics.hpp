@@ -65,10 +65,6 @@ class TreeDynamics {
   double inverseMass(LinkIndex link, const Eigen::VectorXd& J, Eigen::VectorXd& x) const;
 
  private:
-  /// Motion subspace S_i = [w; v] in world coordinates at O.
-  struct Motion {
-    Eigen::Vector3d angular, linear;
-  };
   /// A merged body in its own frame B (the frame of the movable joint's child link); plain
   /// numbers so that update() reads them without Eigen temporaries.
   struct Body {
@@ -77,22 +73,20 @@ class TreeDynamics {
     double axis_B[3]; ///< joint axis in B (= in J)
     double mass;
     double c_B[3];    ///< COM in B
-    double I_B[6];    ///< rotational inertia about the COM, B's axes: xx yy zz xy xz yz
+    double I_B[9];    ///< rotational inertia about the COM, B's axes (symmetric 3x3)
   };
-  /// Composite rigid-body inertia about O in W (Featherstone Ch. 2): mass, first moment h = m c,
-  /// rotational inertia about O as a symmetric 3x3 in 6 numbers (xx yy zz xy xz yz).
+  /// Composite rigid-body inertia about O in W (Featherstone Ch. 2), in 4-wide columns (lane 3 of
+  /// every column 0): rotational inertia about O, then [h; m] with the first moment h = m c.
   struct Composite {
-    double mass;
-    double h[3];
-    double I[6];
+    double I[12];
+    double h_m[4];
   };
   /// Row k of L from row k of H (in L_ on entry) and the finished rows of k's descendants.
   bool factorRow(std::int32_t k);
   /// update(), built twice: plain x86-64 and AVX2 + FMA; the constructor picks by the CPU.
-  template <bool kFma>
   bool updateImpl(std::span<const Eigen::Isometry3d> X_WL);
-  template <int W, bool kFma>
-  bool rowKernel(std::int32_t k, const double (&F)[6]);
+  template <int W>
+  bool rowKernel(std::int32_t k, const double* F);
   static bool updateScalar(TreeDynamics& t, std::span<const Eigen::Isometry3d> X_WL);
   static bool updateAvx2Fma(TreeDynamics& t, std::span<const Eigen::Isometry3d> X_WL);
   /// Entries readable (and, in the row kernels, writable) past a row's end.
@@ -115,7 +109,7 @@ class TreeDynamics {
   std::vector<std::int32_t> path_;
 
   // Per cycle.
-  std::vector<Motion> S_;
+  std::vector<double> S_;  ///< per dof S = [w; v] at O in W, as w0 w1 w2 0 v0 v1 v2 0
   std::vector<Composite> I_comp_;
   std::vector<double> H_;  ///< rows of M along the support paths
   std::vector<double> L_;  ///< the same rows of L (M = L^T L)
