@@ -115,76 +115,81 @@ using v4i = std::int64_t __attribute__((vector_size(32)));
   return __builtin_shuffle(a, b, first) + __builtin_shuffle(a, b, second);
 }
 
-}  // namespace
+/// The row storage, as plain pointers held in locals: the kernels' 4-wide stores (memcpy) may
+/// alias anything, so nothing they need is read back through a member.
+struct RowView {
+  const std::int32_t* row;         ///< row_
+  const std::int32_t* cols;        ///< row_cols_
+  const std::int32_t* desc_begin;  ///< desc_begin_
+  const std::int32_t* desc_rows;   ///< desc_rows_
+  const double* S;                 ///< S_
+  double* H;                       ///< H_
+  double* L;                       ///< L_
+};
 
-/// Row k of the backward pass: H_kj = S_j^T F for the d entries of k's path (18), F = I^c_k S_k
-/// as [F_n 0 F_f 0], then L's row (factorRow's pull form). W > 0: a fixed width W >= d held in
-/// registers, every load and store W wide (the padding and the row layout make that safe, see
-/// the constructor); W = 0: any depth, loops to d.
+/// Row k of the backward pass for depth d <= W (W = 4, 8, 12, 16): H_kj = S_j^T F for the
+/// entries of k's path (18), F = I^c_k S_k as [F_n 0 F_f 0], then L's row (factorRow's pull form),
+/// all W wide in registers; loads and stores go W wide past the row's d entries (the padding
+/// and the row layout make that safe, see the constructor).
 template <int W>
-[[gnu::always_inline]] inline bool TreeDynamics::rowKernel(std::int32_t k, const double* F) {
-  const std::int32_t r = row_[k];
-  const std::int32_t* const __restrict cols = row_cols_.data() + r;
-  const double* const __restrict S = S_.data();
-  double* const __restrict H = H_.data() + r;
-  double* const __restrict L = L_.data() + r;
-  const double* const L_all = L_.data();
-  const std::int32_t* const desc_begin = desc_rows_.data() + desc_begin_[k];
-  const std::int32_t* const desc_end = desc_rows_.data() + desc_begin_[k + 1];
-  if constexpr (W > 0) {
-    constexpr int kV = W / 4;
-    const v4d F_n = load4(F), F_f = load4(F + 4);
-    v4d acc[kV];
+[[gnu::always_inline]] inline bool rowKernel(const RowView rv, std::int32_t k, v4d F_n, v4d F_f) {
+  constexpr int kV = W / 4;
+  const std::int32_t r = rv.row[k];
+  const std::int32_t* const cols = rv.cols + r;
+  v4d acc[kV];
 #pragma GCC unroll 4
-    for (int q = 0; q < kV; ++q) {
-      v4d t[4];
-      for (int e = 0; e < 4; ++e) {
-        const double* const S_j = S + 8 * cols[4 * q + e];
-        t[e] = load4(S_j) * F_n + load4(S_j + 4) * F_f;
-      }
-      acc[q] = sums(t[0], t[1], t[2], t[3]);
-      store4(H + 4 * q, acc[q]);
+  for (int q = 0; q < kV; ++q) {
+    v4d t[4];
+    for (int e = 0; e < 4; ++e) {
+      const double* const S_j = rv.S + 8 * cols[4 * q + e];
+      t[e] = load4(S_j) * F_n + load4(S_j + 4) * F_f;
     }
-    // Featherstone RBDA Table 6.3 (LTL) with the updates pulled instead of pushed: row k of L is
-    // (H_k - sum over the descendants i of L_ik L_i,path_k) / L_kk, L_kk = sqrt of the pivot.
-    // The descendants' rows are final (k = n-1 ... 0); each holds k's path contiguously from L_ik.
-    for (const std::int32_t* e = desc_begin; e != desc_end; ++e) {
-      const double* const __restrict L_i = L_all + *e;  // L_i[m] = L(i, path_k[m])
-      const v4d minus_l_ik = splat(-L_i[0]);
-#pragma GCC unroll 4
-      for (int q = 0; q < kV; ++q) acc[q] += minus_l_ik * load4(L_i + 4 * q);
-    }
-    const double h_kk = acc[0][0];
-    if (!(h_kk > 0.0) || !std::isfinite(h_kk)) return false;
-    const double l_kk = std::sqrt(h_kk);
-    const v4d inv = splat(1.0 / l_kk);
-#pragma GCC unroll 4
-    for (int q = 0; q < kV; ++q) store4(L + 4 * q, acc[q] * inv);
-    L[0] = l_kk;
-    return true;
-  } else {
-    const std::int32_t d = depth_[k];
-    for (std::int32_t m = 0; m < d; ++m) {
-      const double* const S_j = S + 8 * cols[m];
-      double H_kj = 0.0;
-      for (int e = 0; e < 8; ++e) H_kj += S_j[e] * F[e];
-      H[m] = L[m] = H_kj;
-    }
-    return factorRow(k);
+    acc[q] = sums(t[0], t[1], t[2], t[3]);
+    store4(rv.H + r + 4 * q, acc[q]);
   }
+  // Featherstone RBDA Table 6.3 (LTL) with the updates pulled instead of pushed: row k of L is
+  // (H_k - sum over the descendants i of L_ik L_i,path_k) / L_kk, L_kk = sqrt of the pivot.
+  // The descendants' rows are final (k = n-1 ... 0); each holds k's path contiguously from L_ik.
+  const std::int32_t* const desc_end = rv.desc_rows + rv.desc_begin[k + 1];
+  for (const std::int32_t* e = rv.desc_rows + rv.desc_begin[k]; e != desc_end; ++e) {
+    const double* const L_i = rv.L + *e;  // L_i[m] = L(i, path_k[m])
+    const v4d minus_l_ik = splat(-L_i[0]);
+#pragma GCC unroll 4
+    for (int q = 0; q < kV; ++q) acc[q] += minus_l_ik * load4(L_i + 4 * q);
+  }
+  const double h_kk = acc[0][0];
+  if (!(h_kk > 0.0) || !std::isfinite(h_kk)) return false;
+  const double l_kk = std::sqrt(h_kk);
+  const v4d inv = splat(1.0 / l_kk);
+  double* const L = rv.L + r;
+#pragma GCC unroll 4
+  for (int q = 0; q < kV; ++q) store4(L + 4 * q, acc[q] * inv);
+  L[0] = l_kk;
+  return true;
 }
 
+}  // namespace
+
 [[gnu::always_inline]] inline bool TreeDynamics::updateImpl(std::span<const Eigen::Isometry3d> X_WL) {
+  const std::int32_t n = dof_;
+  const Body* const bodies = bodies_.data();
+  const std::int32_t* const lambda = lambda_.data();
+  const std::int32_t* const depth = depth_.data();
+  const Eigen::Isometry3d* const X_all = X_WL.data();
+  double* const S_all = S_.data();
+  Composite* const comp = I_comp_.data();
+  double* const g = g_.data();
+  const RowView rv{row_.data(), row_cols_.data(), desc_begin_.data(), desc_rows_.data(), S_all, H_.data(), L_.data()};
   const v4d e_x = {1, 0, 0, 0}, e_y = {0, 1, 0, 0}, e_z = {0, 0, 1, 0}, e_w = {0, 0, 0, 1};
   // Motion subspaces and each body's own inertia about O, in W (4-wide columns).
-  for (std::int32_t k = 0; k < dof_; ++k) {
-    const Body& b = bodies_[k];
-    const double* const X = X_WL[b.link].data();  // 4x4 column-major [R p; 0 1]
+  for (std::int32_t k = 0; k < n; ++k) {
+    const Body& b = bodies[k];
+    const double* const X = X_all[b.link].data();  // 4x4 column-major [R p; 0 1]
     const v4d R0 = load4(X), R1 = load4(X + 4), R2 = load4(X + 8), p = load4(X + 12);  // lane 3: 0 0 0 1
     // The joint's rotation leaves its axis fixed: a = R axis_B; COM c = X_WB c_B.
     const v4d a = R0 * splat(b.axis_B[0]) + R1 * splat(b.axis_B[1]) + R2 * splat(b.axis_B[2]);
     const v4d c = R0 * splat(b.c_B[0]) + R1 * splat(b.c_B[1]) + R2 * splat(b.c_B[2]) + p;  // lane 3: 1
-    double* const S = S_.data() + 8 * k;
+    double* const S = S_all + 8 * k;
     if (b.revolute) {  // S = [a; p x a]
       store4(S, a);
       store4(S + 4, cross(p, a));
@@ -201,44 +206,62 @@ template <int W>
     const v4d c3 = c - e_w;
     const v4d mc = splat(m) * c3;
     const double mcc = m * (c3[0] * c3[0] + c3[1] * c3[1] + c3[2] * c3[2]);
-    Composite& I = I_comp_[k];
-    store4(I.I + 0, T0 * splat(X[0]) + T1 * splat(X[4]) + T2 * splat(X[8]) - mc * splat(c3[0]) + e_x * splat(mcc));
-    store4(I.I + 4, T0 * splat(X[1]) + T1 * splat(X[5]) + T2 * splat(X[9]) - mc * splat(c3[1]) + e_y * splat(mcc));
-    store4(I.I + 8, T0 * splat(X[2]) + T1 * splat(X[6]) + T2 * splat(X[10]) - mc * splat(c3[2]) + e_z * splat(mcc));
-    store4(I.h_m, splat(m) * c);  // [m c; m]
+    double* const I = comp[k].I;
+    store4(I + 0, T0 * splat(X[0]) + T1 * splat(X[4]) + T2 * splat(X[8]) - mc * splat(c3[0]) + e_x * splat(mcc));
+    store4(I + 4, T0 * splat(X[1]) + T1 * splat(X[5]) + T2 * splat(X[9]) - mc * splat(c3[1]) + e_y * splat(mcc));
+    store4(I + 8, T0 * splat(X[2]) + T1 * splat(X[6]) + T2 * splat(X[10]) - mc * splat(c3[2]) + e_z * splat(mcc));
+    store4(comp[k].h_m, splat(m) * c);  // [m c; m]
   }
   const v4d minus_g = {-gravity_W_[0], -gravity_W_[1], -gravity_W_[2], 0.0};  // a_0 = [0; -g_W] (§5.3)
-  for (std::int32_t k = dof_ - 1; k >= 0; --k) {
+  for (std::int32_t k = n - 1; k >= 0; --k) {
     // CRBA row k (§6.2): I^c_k is complete (every descendant has a higher index).  (18)
-    Composite& Ic = I_comp_[k];
-    const v4d I0 = load4(Ic.I), I1 = load4(Ic.I + 4), I2 = load4(Ic.I + 8), h_m = load4(Ic.h_m);
+    const double* const Ic = comp[k].I;
+    const v4d I0 = load4(Ic), I1 = load4(Ic + 4), I2 = load4(Ic + 8), h_m = load4(comp[k].h_m);
     const double m = h_m[3];
-    const v4d w = load4(S_.data() + 8 * k), v = load4(S_.data() + 8 * k + 4);  // lanes 3: 0
+    const v4d w = load4(S_all + 8 * k), v = load4(S_all + 8 * k + 4);  // lanes 3: 0
     // I^c S = [I_O w + h x v; m v + w x h] (lanes 3: 0, the crosses meet v3 = w3 = 0).
-    alignas(32) double F[8];
-    store4(F, I0 * splat(w[0]) + I1 * splat(w[1]) + I2 * splat(w[2]) + cross(h_m, v));
-    store4(F + 4, splat(m) * v + cross(w, h_m));
+    const v4d F_n = I0 * splat(w[0]) + I1 * splat(w[1]) + I2 * splat(w[2]) + cross(h_m, v);
+    const v4d F_f = splat(m) * v + cross(w, h_m);
     bool ok;
-    switch ((depth_[k] + 3) / 4) {  // fixed widths up to depth 16 (the bundled robots: 13)
-      case 1: ok = rowKernel<4>(k, F); break;
-      case 2: ok = rowKernel<8>(k, F); break;
-      case 3: ok = rowKernel<12>(k, F); break;
-      case 4: ok = rowKernel<16>(k, F); break;
-      default: ok = rowKernel<0>(k, F); break;
+    switch ((depth[k] + 3) / 4) {  // fixed widths up to depth 16 (the bundled robots: 13)
+      case 1: ok = rowKernel<4>(rv, k, F_n, F_f); break;
+      case 2: ok = rowKernel<8>(rv, k, F_n, F_f); break;
+      case 3: ok = rowKernel<12>(rv, k, F_n, F_f); break;
+      case 4: ok = rowKernel<16>(rv, k, F_n, F_f); break;
+      default: {
+        alignas(32) double F[8];
+        store4(F, F_n);
+        store4(F + 4, F_f);
+        ok = deepRow(k, F);
+      }
     }
     if (!ok) return false;
     // g_k = S_k^T I^c_k a_0 = w . (h x a_0) + v . (m a_0).  (10), (32)
     const v4d g_terms = w * cross(h_m, minus_g) + splat(m) * v * minus_g;
-    g_[k] = (g_terms[0] + g_terms[1]) + g_terms[2];
-    if (lambda_[k] >= 0) {  // composite of the parent (§6.2): a plain sum in absolute coordinates
-      Composite& P = I_comp_[lambda_[k]];
+    g[k] = (g_terms[0] + g_terms[1]) + g_terms[2];
+    if (lambda[k] >= 0) {  // composite of the parent (§6.2): a plain sum in absolute coordinates
+      Composite& P = comp[lambda[k]];
       store4(P.I, load4(P.I) + I0);
       store4(P.I + 4, load4(P.I + 4) + I1);
       store4(P.I + 8, load4(P.I + 8) + I2);
       store4(P.h_m, load4(P.h_m) + h_m);
     }
   }
-  return g_.allFinite();
+  for (std::int32_t k = 0; k < n; ++k)
+    if (!std::isfinite(g[k])) return false;
+  return true;
+}
+
+bool TreeDynamics::deepRow(std::int32_t k, const double* F) {
+  // Depth > 16: H row k by plain loops into H_ and L_, then factorRow.
+  const std::int32_t r = row_[k];
+  for (std::int32_t m = 0; m < depth_[k]; ++m) {
+    const double* const S_j = S_.data() + 8 * row_cols_[r + m];
+    double H_kj = 0.0;
+    for (int e = 0; e < 8; ++e) H_kj += S_j[e] * F[e];
+    H_[r + m] = L_[r + m] = H_kj;
+  }
+  return factorRow(k);
 }
 
 bool TreeDynamics::updateScalar(TreeDynamics& t, std::span<const Eigen::Isometry3d> X_WL) { return t.updateImpl(X_WL); }

@@ -85,8 +85,8 @@ class TreeDynamics {
   bool factorRow(std::int32_t k);
   /// update(), built twice: plain x86-64 and AVX2 + FMA; the constructor picks by the CPU.
   bool updateImpl(std::span<const Eigen::Isometry3d> X_WL);
-  template <int W>
-  bool rowKernel(std::int32_t k, const double* F);
+  /// A row deeper than the fixed-width kernels: F = I^c_k S_k as [F_n 0 F_f 0].
+  bool deepRow(std::int32_t k, const double* F);
   static bool updateScalar(TreeDynamics& t, std::span<const Eigen::Isometry3d> X_WL);
   static bool updateAvx2Fma(TreeDynamics& t, std::span<const Eigen::Isometry3d> X_WL);
   /// Entries readable (and, in the row kernels, writable) past a row's end.
