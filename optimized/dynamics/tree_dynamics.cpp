@@ -127,20 +127,20 @@ struct RowView {
   double* L;                       ///< L_
 };
 
-/// Row k of the backward pass for depth d <= W (W = 4, 8, 12, 16): H_kj = S_j^T F for the
-/// entries of k's path (18), F = I^c_k S_k as [F_n 0 F_f 0], then L's row (factorRow's pull form),
-/// all W wide in registers; loads and stores go W wide past the row's d entries (the padding
-/// and the row layout make that safe, see the constructor).
-template <int W>
+/// Row k of the backward pass at depth D <= 16: H_kj = S_j^T F for the D entries of k's path
+/// (18), F = I^c_k S_k as [F_n 0 F_f 0], then L's row (factorRow's pull form), in kV = ceil(D/4)
+/// 4-wide registers; loads and stores go 4 kV wide, past the row's D entries (the padding and the
+/// row layout make that safe, see the constructor).
+template <int D>
 [[gnu::always_inline]] inline bool rowKernel(const RowView rv, std::int32_t k, v4d F_n, v4d F_f) {
-  constexpr int kV = W / 4;
+  constexpr int kV = (D + 3) / 4;
   const std::int32_t r = rv.row[k];
   const std::int32_t* const cols = rv.cols + r;
   v4d acc[kV];
 #pragma GCC unroll 4
   for (int q = 0; q < kV; ++q) {
-    v4d t[4];
-    for (int e = 0; e < 4; ++e) {
+    v4d t[4] = {};
+    for (int e = 0; e < 4 && 4 * q + e < D; ++e) {
       const double* const S_j = rv.S + 8 * cols[4 * q + e];
       t[e] = load4(S_j) * F_n + load4(S_j + 4) * F_f;
     }
@@ -223,11 +223,13 @@ template <int W>
     const v4d F_n = I0 * splat(w[0]) + I1 * splat(w[1]) + I2 * splat(w[2]) + cross(h_m, v);
     const v4d F_f = splat(m) * v + cross(w, h_m);
     bool ok;
-    switch ((depth[k] + 3) / 4) {  // fixed widths up to depth 16 (the bundled robots: 13)
-      case 1: ok = rowKernel<4>(rv, k, F_n, F_f); break;
-      case 2: ok = rowKernel<8>(rv, k, F_n, F_f); break;
-      case 3: ok = rowKernel<12>(rv, k, F_n, F_f); break;
-      case 4: ok = rowKernel<16>(rv, k, F_n, F_f); break;
+    switch (depth[k]) {  // one kernel per depth up to 16 (the bundled robots: 13)
+#define SCA_ROW_CASE(D) \
+  case D: ok = rowKernel<D>(rv, k, F_n, F_f); break;
+      SCA_ROW_CASE(1) SCA_ROW_CASE(2) SCA_ROW_CASE(3) SCA_ROW_CASE(4) SCA_ROW_CASE(5) SCA_ROW_CASE(6)
+      SCA_ROW_CASE(7) SCA_ROW_CASE(8) SCA_ROW_CASE(9) SCA_ROW_CASE(10) SCA_ROW_CASE(11) SCA_ROW_CASE(12)
+      SCA_ROW_CASE(13) SCA_ROW_CASE(14) SCA_ROW_CASE(15) SCA_ROW_CASE(16)
+#undef SCA_ROW_CASE
       default: {
         alignas(32) double F[8];
         store4(F, F_n);
@@ -236,8 +238,8 @@ template <int W>
       }
     }
     if (!ok) return false;
-    // g_k = S_k^T I^c_k a_0 = w . (h x a_0) + v . (m a_0).  (10), (32)
-    const v4d g_terms = w * cross(h_m, minus_g) + splat(m) * v * minus_g;
+    // g_k = S_k^T I^c_k a_0 = (I^c_k S_k)^T a_0 = F_f . (-g_W) (I^c symmetric, a_0 = [0; -g_W]).  (10), (32)
+    const v4d g_terms = F_f * minus_g;
     g[k] = (g_terms[0] + g_terms[1]) + g_terms[2];
     if (lambda[k] >= 0) {  // composite of the parent (§6.2): a plain sum in absolute coordinates
       Composite& P = comp[lambda[k]];
