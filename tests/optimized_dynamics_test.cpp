@@ -93,6 +93,59 @@ TEST(OptimizedDynamics, AgreesWithTheReferenceOnHandBuiltTrees) {
   std::printf("hand-built: worst rel M %.2g g %.2g J %.2g J M^-1 J^T %.2g\n", worst.M, worst.g, worst.J, worst.inv_mass);
 }
 
+// Every depth: a 24-joint chain has rows of depth 1 ... 24, the fixed-width row kernels (up to
+// 16) and the plain loops beyond.
+TEST(OptimizedDynamics, AgreesWithTheReferenceOnADeepChain) {
+  Worst worst;
+  compareWithReference(test::randomChain(11, 24, 4), "chain24_mixed", 10, worst);
+  std::printf("chain24: worst rel M %.2g g %.2g J %.2g J M^-1 J^T %.2g\n", worst.M, worst.g, worst.J, worst.inv_mass);
+}
+
+// The plain x86-64 build of update() (what a CPU without AVX2 runs) against the dispatched one
+// (AVX2 + FMA here): M and g agree to 1e-12 relative, J M^-1 J^T through the factor to 1e-10 (the
+// tolerance against a dense solve above: FMA rounding, amplified by the conditioning of M).
+TEST(OptimizedDynamics, PortableKernelAgreesWithTheDispatchedOne) {
+  std::vector<test::NamedModel> models = test::handBuiltModels();
+  models.push_back({"chain24_mixed", test::randomChain(11, 24, 4)});
+  models.push_back({"justin", loadModel(test::modelsDir() / "justin")});
+  double worst_M = 0, worst_g = 0, worst_inv = 0;
+  for (const auto& [name, model] : models) {
+    optimized::TreeDynamics fast(model), portable(model, optimized::TreeDynamics::Kernel::kPortable);
+    EXPECT_STREQ(portable.kernelName(), "x86-64");
+    const auto n = model.dof();
+    std::mt19937 rng(5);
+    std::vector<Eigen::Isometry3d> X_WL(model.kinematics.links.size());
+    Eigen::MatrixXd M_fast(n, n), M_portable(n, n);
+    Eigen::VectorXd J = Eigen::VectorXd::Zero(n), x = Eigen::VectorXd::Zero(n);
+    for (int sample = 0; sample < 10; ++sample) {
+      computeLinkPoses(model, test::randomConfiguration(model, rng), X_WL);
+      ASSERT_TRUE(fast.update(X_WL)) << name;
+      ASSERT_TRUE(portable.update(X_WL)) << name;
+      fast.massMatrix(M_fast);
+      portable.massMatrix(M_portable);
+      const double e_M = test::relativeError(M_portable, M_fast);
+      const double e_g = test::relativeError(portable.gravity(), fast.gravity(), 1.0);
+      EXPECT_LT(e_M, kRelTol) << name;
+      EXPECT_LT(e_g, kRelTol) << name;
+      worst_M = std::max(worst_M, e_M);
+      worst_g = std::max(worst_g, e_g);
+      for (std::size_t link = 1; link < model.kinematics.links.size(); ++link) {
+        const auto l = static_cast<LinkIndex>(link);
+        if (fast.path(l).empty()) continue;
+        const Eigen::Vector3d p_W = X_WL[l] * test::randomPose(rng).translation();
+        const Eigen::Vector3d e = test::randomUnit(rng);
+        fast.projectedJacobian(l, p_W, e, Eigen::VectorXd::Zero(n), J);
+        const double inv_fast = fast.inverseMass(l, J, x);
+        const double inv_portable = portable.inverseMass(l, J, x);
+        const double e_inv = std::abs(inv_portable - inv_fast) / std::max(inv_fast, 1e-12);
+        EXPECT_LT(e_inv, 1e-10) << name << " link " << link;
+        worst_inv = std::max(worst_inv, e_inv);
+      }
+    }
+  }
+  std::printf("portable vs dispatched: worst rel M %.2g g %.2g J M^-1 J^T %.2g\n", worst_M, worst_g, worst_inv);
+}
+
 class OptimizedDynamicsRobots : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(OptimizedDynamicsRobots, AgreesWithTheReference) {

@@ -7,7 +7,7 @@
 
 namespace sca::optimized {
 
-TreeDynamics::TreeDynamics(const Model& model) : dof_(model.dof()), gravity_W_(model.params.gravity_W) {
+TreeDynamics::TreeDynamics(const Model& model, Kernel kernel) : dof_(model.dof()), gravity_W_(model.params.gravity_W) {
   const Kinematics& kin = model.kinematics;
   const std::size_t links = kin.links.size();
   // Bodies: per link the dof of the nearest movable joint at or above it and the link's pose in
@@ -86,7 +86,8 @@ TreeDynamics::TreeDynamics(const Model& model) : dof_(model.dof()), gravity_W_(m
   H_.assign(row_entries + kRowPad, 0.0);
   L_.assign(row_entries + kRowPad, 0.0);
   g_ = Eigen::VectorXd::Zero(dof_);
-  update_kernel_ = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") ? &updateAvx2Fma : &updateScalar;
+  const bool avx2_fma = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  update_kernel_ = kernel == Kernel::kAuto && avx2_fma ? &updateAvx2Fma : &updateScalar;
 }
 
 namespace {
@@ -302,6 +303,8 @@ bool TreeDynamics::factorRow(std::int32_t k) {
 }
 
 bool TreeDynamics::update(std::span<const Eigen::Isometry3d> X_WL) { return update_kernel_(*this, X_WL); }
+
+const char* TreeDynamics::kernelName() const { return update_kernel_ == &updateAvx2Fma ? "avx2+fma" : "x86-64"; }
 
 void TreeDynamics::massMatrix(Eigen::Ref<Eigen::MatrixXd> M) const {
   M.setZero();

@@ -33,7 +33,12 @@ namespace sca::optimized {
 
 class TreeDynamics {
  public:
-  explicit TreeDynamics(const Model& model);
+  /// update()'s build: kAuto = AVX2 + FMA where the CPU has both (chosen at run time, as the
+  /// distance kernels are), else plain x86-64; kPortable = plain x86-64 always (tests).
+  enum class Kernel { kAuto, kPortable };
+  explicit TreeDynamics(const Model& model, Kernel kernel = Kernel::kAuto);
+  /// "avx2+fma" or "x86-64".
+  const char* kernelName() const;
 
   std::int32_t dof() const { return dof_; }
   /// Support path of a link: its dofs from the nearest movable joint above it to the root
