@@ -11,11 +11,14 @@
 ///  - World (absolute) coordinates at the origin O, as reference/dynamics (Featherstone 2008,
 ///    Ch. 10): S_i, composite inertias and forces live in one frame; H_ij = S_j^T (I^c_i S_i) for j
 ///    on the support path of i (§6.2, Table 6.2).
-///  - Factorization (Featherstone RBDA §6.5, Table 6.3, "LTL"): for k = n-1 ... 0 the row k of H
-///    is complete once every descendant of k has been folded in, which is the CRBA's own order;
-///    so each row is produced and factored in the same step. Rows are stored along the support
-///    path (entry m of row k is column path_k[m]): no fill-in, cost sum of depth^2.
-///  - Gravity: g_i = S_i^T I^c_i a_0 with a_0 = [0; -g_W] (§5.3), from the same composite.
+///  - Factorization (Featherstone RBDA §6.5, Table 6.3, "LTL"), pulled: for k = n-1 ... 0 the
+///    row k of H is complete when the CRBA reaches it, and the rows of k's descendants are final,
+///    so row k of L = (H_k - sum over descendants i of L_ik L_i,path_k) / L_kk is produced in the
+///    same step, in registers. Rows are stored along the support path (entry m of row k is column
+///    path_k[m]), from dof n-1 down to 0: no fill-in, cost sum of depth^2.
+///  - Built twice (plain x86-64; AVX2 + FMA), chosen at run time by the CPU (kernelName()).
+///  - Gravity: g_i = S_i^T I^c_i a_0 with a_0 = [0; -g_W] (§5.3) = F_f . (-g_W), from the same
+///    composite's force.
 ///  - Projected Jacobians e^T J_x (19), (23) along the support path only: e^T (v_j + w_j x p)
 ///    = e . v_j + (p x e) . w_j for S_j = [w_j; v_j].
 /// Every buffer is sized in the constructor; nothing allocates afterwards. One per thread.
