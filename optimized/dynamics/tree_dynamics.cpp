@@ -1,11 +1,13 @@
 // Optimized dynamics: merged bodies, CRBA + L^T L + g in one pass (see tree_dynamics.hpp).
 #include "optimized/dynamics/tree_dynamics.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace sca::optimized {
 
-TreeDynamics::TreeDynamics(const Model& model) : dof_(model.dof()), gravity_W_(model.params.gravity_W) {
+TreeDynamics::TreeDynamics(const Model& model, Kernel kernel) : dof_(model.dof()), gravity_W_(model.params.gravity_W) {
   const Kinematics& kin = model.kinematics;
   const std::size_t links = kin.links.size();
   // Bodies: per link the dof of the nearest movable joint at or above it and the link's pose in
@@ -25,11 +27,9 @@ TreeDynamics::TreeDynamics(const Model& model) : dof_(model.dof()), gravity_W_(m
     lambda_[joint.q_index] = dof_above[joint.parent_link];
     Body& b = bodies_[joint.q_index];
     b.link = c;
-    b.type = joint.type;
-    b.axis_B = joint.axis_J;
+    b.revolute = joint.type == JointType::kRevolute;
+    for (int r = 0; r < 3; ++r) b.axis_B[r] = joint.axis_J[r];
     b.mass = 0.0;
-    b.p_B_com.setZero();
-    b.I_com_B.setZero();
   }
   // Merged inertia of each body in B: first moment and rotational inertia about B's origin
   // summed over its links (parallel-axis theorem), then moved to the merged COM.
@@ -47,106 +47,264 @@ TreeDynamics::TreeDynamics(const Model& model) : dof_(model.dof()), gravity_W_(m
   }
   for (std::int32_t i = 0; i < dof_; ++i) {
     Body& b = bodies_[i];
-    if (b.mass > 0.0) b.p_B_com = h_B[i] / b.mass;
-    const Eigen::Vector3d& c = b.p_B_com;
-    b.I_com_B = I_Bo[i] - b.mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
+    const Eigen::Vector3d c = b.mass > 0.0 ? Eigen::Vector3d(h_B[i] / b.mass) : Eigen::Vector3d::Zero();
+    const Eigen::Matrix3d I = I_Bo[i] - b.mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
+    for (int r = 0; r < 3; ++r) b.c_B[r] = c[r];
+    for (int r = 0; r < 3; ++r)
+      for (int q = 0; q < 3; ++q) b.I_B[3 * r + q] = 0.5 * (I(r, q) + I(q, r));
   }
-  // Rows along the support paths.
+  // Rows along the support paths, laid out from dof n-1 down to 0 so that the row after row k in
+  // memory is row k-1, which the backward pass writes later: a row kernel may store up to
+  // kRowPad - 1 entries past its end (fixed-width stores) without touching a finished row.
   depth_.assign(static_cast<std::size_t>(dof_), 0);
   row_.assign(static_cast<std::size_t>(dof_) + 1, 0);
-  for (std::int32_t k = 0; k < dof_; ++k) {
-    depth_[k] = 1 + (lambda_[k] < 0 ? 0 : depth_[lambda_[k]]);
+  for (std::int32_t k = 0; k < dof_; ++k) depth_[k] = 1 + (lambda_[k] < 0 ? 0 : depth_[lambda_[k]]);
+  for (std::int32_t k = dof_ - 1; k >= 0; --k) {
     row_[k] = static_cast<std::int32_t>(row_cols_.size());
     for (std::int32_t j = k; j != -1; j = lambda_[j]) row_cols_.push_back(j);
   }
   row_[dof_] = static_cast<std::int32_t>(row_cols_.size());
+  const std::size_t row_entries = row_cols_.size();
+  row_cols_.resize(row_entries + kRowPad, 0);  // read past the last row: a valid dof
+  // Descendants of each dof, highest first (the order they are factored in).
+  desc_begin_.assign(static_cast<std::size_t>(dof_) + 1, 0);
+  for (std::int32_t k = 0; k < dof_; ++k) {
+    desc_begin_[k] = static_cast<std::int32_t>(desc_rows_.size());
+    for (std::int32_t i = dof_ - 1; i > k; --i)
+      for (std::int32_t j = lambda_[i]; j != -1; j = lambda_[j])
+        if (j == k) desc_rows_.push_back(row_[i] + depth_[i] - depth_[k]);
+  }
+  desc_begin_[dof_] = static_cast<std::int32_t>(desc_rows_.size());
   link_path_.assign(links + 1, 0);
   for (std::size_t l = 0; l < links; ++l) {
     link_path_[l] = static_cast<std::int32_t>(path_.size());
     for (std::int32_t j = dof_above[l]; j != -1; j = lambda_[j]) path_.push_back(j);
   }
   link_path_[links] = static_cast<std::int32_t>(path_.size());
-  S_.resize(static_cast<std::size_t>(dof_));
+  S_.assign(8 * static_cast<std::size_t>(dof_), 0.0);
   I_comp_.resize(static_cast<std::size_t>(dof_));
-  H_.assign(row_cols_.size(), 0.0);
-  L_.assign(row_cols_.size(), 0.0);
+  H_.assign(row_entries + kRowPad, 0.0);
+  L_.assign(row_entries + kRowPad, 0.0);
   g_ = Eigen::VectorXd::Zero(dof_);
+  const bool avx2_fma = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  update_kernel_ = kernel == Kernel::kAuto && avx2_fma ? &updateAvx2Fma : &updateScalar;
 }
 
-bool TreeDynamics::update(std::span<const Eigen::Isometry3d> X_WL) {
-  // Motion subspaces and each body's own inertia about O, in W.
-  for (std::int32_t k = 0; k < dof_; ++k) {
-    const Body& b = bodies_[k];
-    const Eigen::Isometry3d& X_WB = X_WL[b.link];
-    const Eigen::Matrix3d& R = X_WB.linear();
-    const Eigen::Vector3d axis_W = R * b.axis_B;  // the joint's rotation leaves its axis fixed
-    if (b.type == JointType::kRevolute) S_[k] = {axis_W, X_WB.translation().cross(axis_W)};  // S = [a; p x a]
-    else S_[k] = {Eigen::Vector3d::Zero(), axis_W};                                          // S = [0; a]
+namespace {
+
+// GCC vector extensions: 4 doubles, one ymm register where built for AVX2, two xmm otherwise.
+using v4d = double __attribute__((vector_size(32)));
+using v4i = std::int64_t __attribute__((vector_size(32)));
+
+[[gnu::always_inline]] inline v4d load4(const double* p) {
+  v4d v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+[[gnu::always_inline]] inline void store4(double* p, v4d v) { std::memcpy(p, &v, sizeof v); }
+[[gnu::always_inline]] inline v4d splat(double x) { return v4d{x, x, x, x}; }
+/// x cross y in lanes 0..2; lane 3 is x3 y3 - x3 y3 (0 wherever one of them is 0).
+[[gnu::always_inline]] inline v4d cross(v4d x, v4d y) {
+  const v4i yzx = {1, 2, 0, 3}, zxy = {2, 0, 1, 3};
+  return __builtin_shuffle(x, yzx) * __builtin_shuffle(y, zxy) - __builtin_shuffle(x, zxy) * __builtin_shuffle(y, yzx);
+}
+/// The lane sums of four vectors: [sum t0, sum t1, sum t2, sum t3].
+[[gnu::always_inline]] inline v4d sums(v4d t0, v4d t1, v4d t2, v4d t3) {
+  const v4i lo = {0, 4, 2, 6}, hi = {1, 5, 3, 7}, first = {0, 1, 4, 5}, second = {2, 3, 6, 7};
+  const v4d a = __builtin_shuffle(t0, t1, lo) + __builtin_shuffle(t0, t1, hi);  // t0 01, t1 01, t0 23, t1 23
+  const v4d b = __builtin_shuffle(t2, t3, lo) + __builtin_shuffle(t2, t3, hi);
+  return __builtin_shuffle(a, b, first) + __builtin_shuffle(a, b, second);
+}
+
+/// The row storage, as plain pointers held in locals: the kernels' 4-wide stores (memcpy) may
+/// alias anything, so nothing they need is read back through a member.
+struct RowView {
+  const std::int32_t* row;         ///< row_
+  const std::int32_t* cols;        ///< row_cols_
+  const std::int32_t* desc_begin;  ///< desc_begin_
+  const std::int32_t* desc_rows;   ///< desc_rows_
+  const double* S;                 ///< S_
+  double* H;                       ///< H_
+  double* L;                       ///< L_
+};
+
+/// Row k of the backward pass at depth D <= 16: H_kj = S_j^T F for the D entries of k's path
+/// (18), F = I^c_k S_k as [F_n 0 F_f 0], then L's row (factorRow's pull form), in kV = ceil(D/4)
+/// 4-wide registers; loads and stores go 4 kV wide, past the row's D entries (the padding and the
+/// row layout make that safe, see the constructor).
+template <int D>
+[[gnu::always_inline]] inline bool rowKernel(const RowView rv, std::int32_t k, v4d F_n, v4d F_f) {
+  constexpr int kV = (D + 3) / 4;
+  const std::int32_t r = rv.row[k];
+  const std::int32_t* const cols = rv.cols + r;
+  v4d acc[kV];
+#pragma GCC unroll 4
+  for (int q = 0; q < kV; ++q) {
+    v4d t[4] = {};
+    for (int e = 0; e < 4 && 4 * q + e < D; ++e) {
+      const double* const S_j = rv.S + 8 * cols[4 * q + e];
+      t[e] = load4(S_j) * F_n + load4(S_j + 4) * F_f;
+    }
+    acc[q] = sums(t[0], t[1], t[2], t[3]);
+    store4(rv.H + r + 4 * q, acc[q]);
+  }
+  // Featherstone RBDA Table 6.3 (LTL) with the updates pulled instead of pushed: row k of L is
+  // (H_k - sum over the descendants i of L_ik L_i,path_k) / L_kk, L_kk = sqrt of the pivot.
+  // The descendants' rows are final (k = n-1 ... 0); each holds k's path contiguously from L_ik.
+  const std::int32_t* const desc_end = rv.desc_rows + rv.desc_begin[k + 1];
+  for (const std::int32_t* e = rv.desc_rows + rv.desc_begin[k]; e != desc_end; ++e) {
+    const double* const L_i = rv.L + *e;  // L_i[m] = L(i, path_k[m])
+    const v4d minus_l_ik = splat(-L_i[0]);
+#pragma GCC unroll 4
+    for (int q = 0; q < kV; ++q) acc[q] += minus_l_ik * load4(L_i + 4 * q);
+  }
+  const double h_kk = acc[0][0];
+  if (!(h_kk > 0.0) || !std::isfinite(h_kk)) return false;
+  const double l_kk = std::sqrt(h_kk);
+  const v4d inv = splat(1.0 / l_kk);
+  double* const L = rv.L + r;
+#pragma GCC unroll 4
+  for (int q = 0; q < kV; ++q) store4(L + 4 * q, acc[q] * inv);
+  L[0] = l_kk;
+  return true;
+}
+
+}  // namespace
+
+[[gnu::always_inline]] inline bool TreeDynamics::updateImpl(std::span<const Eigen::Isometry3d> X_WL) {
+  const std::int32_t n = dof_;
+  const Body* const bodies = bodies_.data();
+  const std::int32_t* const lambda = lambda_.data();
+  const std::int32_t* const depth = depth_.data();
+  const Eigen::Isometry3d* const X_all = X_WL.data();
+  double* const S_all = S_.data();
+  Composite* const comp = I_comp_.data();
+  double* const g = g_.data();
+  const RowView rv{row_.data(), row_cols_.data(), desc_begin_.data(), desc_rows_.data(), S_all, H_.data(), L_.data()};
+  const v4d e_x = {1, 0, 0, 0}, e_y = {0, 1, 0, 0}, e_z = {0, 0, 1, 0}, e_w = {0, 0, 0, 1};
+  // Motion subspaces and each body's own inertia about O, in W (4-wide columns).
+  for (std::int32_t k = 0; k < n; ++k) {
+    const Body& b = bodies[k];
+    const double* const X = X_all[b.link].data();  // 4x4 column-major [R p; 0 1]
+    const v4d R0 = load4(X), R1 = load4(X + 4), R2 = load4(X + 8), p = load4(X + 12);  // lane 3: 0 0 0 1
+    // The joint's rotation leaves its axis fixed: a = R axis_B; COM c = X_WB c_B.
+    const v4d a = R0 * splat(b.axis_B[0]) + R1 * splat(b.axis_B[1]) + R2 * splat(b.axis_B[2]);
+    const v4d c = R0 * splat(b.c_B[0]) + R1 * splat(b.c_B[1]) + R2 * splat(b.c_B[2]) + p;  // lane 3: 1
+    double* const S = S_all + 8 * k;
+    if (b.revolute) {  // S = [a; p x a]
+      store4(S, a);
+      store4(S + 4, cross(p, a));
+    } else {  // S = [0; a]
+      store4(S, v4d{});
+      store4(S + 4, a);
+    }
     // Featherstone Ch. 2, parallel-axis theorem: I_O = R Ic R^T + m (c.c 1 - c c^T), h = m c.
-    const Eigen::Vector3d c = X_WB * b.p_B_com;
-    SpatialInertia& I = I_comp_[k];
-    I.mass = b.mass;
-    I.h = b.mass * c;
-    I.I_O.noalias() = R * b.I_com_B * R.transpose();
-    I.I_O.diagonal().array() += b.mass * c.squaredNorm();
-    I.I_O.noalias() -= b.mass * c * c.transpose();
+    const double* const Ic = b.I_B;
+    const v4d T0 = R0 * splat(Ic[0]) + R1 * splat(Ic[3]) + R2 * splat(Ic[6]);  // columns of R Ic
+    const v4d T1 = R0 * splat(Ic[1]) + R1 * splat(Ic[4]) + R2 * splat(Ic[7]);
+    const v4d T2 = R0 * splat(Ic[2]) + R1 * splat(Ic[5]) + R2 * splat(Ic[8]);
+    const double m = b.mass;
+    const v4d c3 = c - e_w;
+    const v4d mc = splat(m) * c3;
+    const double mcc = m * (c3[0] * c3[0] + c3[1] * c3[1] + c3[2] * c3[2]);
+    double* const I = comp[k].I;
+    store4(I + 0, T0 * splat(X[0]) + T1 * splat(X[4]) + T2 * splat(X[8]) - mc * splat(c3[0]) + e_x * splat(mcc));
+    store4(I + 4, T0 * splat(X[1]) + T1 * splat(X[5]) + T2 * splat(X[9]) - mc * splat(c3[1]) + e_y * splat(mcc));
+    store4(I + 8, T0 * splat(X[2]) + T1 * splat(X[6]) + T2 * splat(X[10]) - mc * splat(c3[2]) + e_z * splat(mcc));
+    store4(comp[k].h_m, splat(m) * c);  // [m c; m]
   }
-  std::fill(L_.begin(), L_.end(), 0.0);
-  const Eigen::Vector3d minus_g = -gravity_W_;  // a_0 = [0; -g_W] (§5.3)
-  for (std::int32_t k = dof_ - 1; k >= 0; --k) {
+  const v4d minus_g = {-gravity_W_[0], -gravity_W_[1], -gravity_W_[2], 0.0};  // a_0 = [0; -g_W] (§5.3)
+  for (std::int32_t k = n - 1; k >= 0; --k) {
     // CRBA row k (§6.2): I^c_k is complete (every descendant has a higher index).  (18)
-    const SpatialInertia& Ic = I_comp_[k];
-    const Motion& S = S_[k];
-    const Eigen::Vector3d F_n = Ic.I_O * S.angular + Ic.h.cross(S.linear);
-    const Eigen::Vector3d F_f = Ic.mass * S.linear + S.angular.cross(Ic.h);
-    const std::int32_t r = row_[k];
-    const std::int32_t d = depth_[k];
-    for (std::int32_t m = 0; m < d; ++m) {
-      const Motion& S_j = S_[row_cols_[r + m]];
-      const double H_kj = S_j.angular.dot(F_n) + S_j.linear.dot(F_f);
-      H_[r + m] = H_kj;
-      L_[r + m] += H_kj;  // minus what the descendants of k already took off
+    const double* const Ic = comp[k].I;
+    const v4d I0 = load4(Ic), I1 = load4(Ic + 4), I2 = load4(Ic + 8), h_m = load4(comp[k].h_m);
+    const double m = h_m[3];
+    const v4d w = load4(S_all + 8 * k), v = load4(S_all + 8 * k + 4);  // lanes 3: 0
+    // I^c S = [I_O w + h x v; m v + w x h] (lanes 3: 0, the crosses meet v3 = w3 = 0).
+    const v4d F_n = I0 * splat(w[0]) + I1 * splat(w[1]) + I2 * splat(w[2]) + cross(h_m, v);
+    const v4d F_f = splat(m) * v + cross(w, h_m);
+    bool ok;
+    switch (depth[k]) {  // one kernel per depth up to 16 (the bundled robots: 13)
+#define SCA_ROW_CASE(D) \
+  case D: ok = rowKernel<D>(rv, k, F_n, F_f); break;
+      SCA_ROW_CASE(1) SCA_ROW_CASE(2) SCA_ROW_CASE(3) SCA_ROW_CASE(4) SCA_ROW_CASE(5) SCA_ROW_CASE(6)
+      SCA_ROW_CASE(7) SCA_ROW_CASE(8) SCA_ROW_CASE(9) SCA_ROW_CASE(10) SCA_ROW_CASE(11) SCA_ROW_CASE(12)
+      SCA_ROW_CASE(13) SCA_ROW_CASE(14) SCA_ROW_CASE(15) SCA_ROW_CASE(16)
+#undef SCA_ROW_CASE
+      default: {
+        alignas(32) double F[8];
+        store4(F, F_n);
+        store4(F + 4, F_f);
+        ok = deepRow(k, F);
+      }
     }
-    // g_k = S_k^T I^c_k a_0.  (10), (32)
-    g_[k] = S.angular.dot(Ic.h.cross(minus_g)) + S.linear.dot(Ic.mass * minus_g);
-    if (lambda_[k] >= 0) {  // composite of the parent (§6.2): a plain sum in absolute coordinates
-      SpatialInertia& P = I_comp_[lambda_[k]];
-      P.mass += Ic.mass;
-      P.h += Ic.h;
-      P.I_O += Ic.I_O;
+    if (!ok) return false;
+    // g_k = S_k^T I^c_k a_0 = (I^c_k S_k)^T a_0 = F_f . (-g_W) (I^c symmetric, a_0 = [0; -g_W]).  (10), (32)
+    const v4d g_terms = F_f * minus_g;
+    g[k] = (g_terms[0] + g_terms[1]) + g_terms[2];
+    if (lambda[k] >= 0) {  // composite of the parent (§6.2): a plain sum in absolute coordinates
+      Composite& P = comp[lambda[k]];
+      store4(P.I, load4(P.I) + I0);
+      store4(P.I + 4, load4(P.I + 4) + I1);
+      store4(P.I + 8, load4(P.I + 8) + I2);
+      store4(P.h_m, load4(P.h_m) + h_m);
     }
   }
-  if (!g_.allFinite()) return false;
-  return factorRows();
+  for (std::int32_t k = 0; k < n; ++k)
+    if (!std::isfinite(g[k])) return false;
+  return true;
+}
+
+bool TreeDynamics::deepRow(std::int32_t k, const double* F) {
+  // Depth > 16: H row k by plain loops into H_ and L_, then factorRow.
+  const std::int32_t r = row_[k];
+  for (std::int32_t m = 0; m < depth_[k]; ++m) {
+    const double* const S_j = S_.data() + 8 * row_cols_[r + m];
+    double H_kj = 0.0;
+    for (int e = 0; e < 8; ++e) H_kj += S_j[e] * F[e];
+    H_[r + m] = L_[r + m] = H_kj;
+  }
+  return factorRow(k);
+}
+
+bool TreeDynamics::updateScalar(TreeDynamics& t, std::span<const Eigen::Isometry3d> X_WL) { return t.updateImpl(X_WL); }
+
+// The same code built for AVX2 + FMA (chosen at run time in the constructor, as the distance
+// kernels are): the 4-wide vectors become ymm registers and a * b + c is fused (one rounding).
+__attribute__((target("avx2,fma"), optimize("fp-contract=fast"))) bool TreeDynamics::updateAvx2Fma(
+    TreeDynamics& t, std::span<const Eigen::Isometry3d> X_WL) {
+  return t.updateImpl(X_WL);
 }
 
 bool TreeDynamics::factorize(const Eigen::MatrixXd& M) {
-  for (std::int32_t k = 0; k < dof_; ++k)
-    for (std::int32_t m = 0; m < depth_[k]; ++m) H_[row_[k] + m] = L_[row_[k] + m] = M(k, row_cols_[row_[k] + m]);
-  return factorRows();
-}
-
-bool TreeDynamics::factorRows() {
-  // Featherstone RBDA Table 6.3 (LTL), k = n-1 ... 0: L_kk = sqrt(H_kk), L_ki = H_ki / L_kk for
-  // the ancestors i of k, then H_ij -= L_ki L_kj for the ancestors j of i (i included). Row k of
-  // L_ holds H_k minus the updates of k's descendants, which all come earlier in this order.
   for (std::int32_t k = dof_ - 1; k >= 0; --k) {
-    const std::int32_t r = row_[k];
-    const std::int32_t d = depth_[k];
-    const double h_kk = L_[r];
-    if (!(h_kk > 0.0) || !std::isfinite(h_kk)) return false;
-    const double l_kk = std::sqrt(h_kk);
-    L_[r] = l_kk;
-    const double inv = 1.0 / l_kk;
-    for (std::int32_t m = 1; m < d; ++m) L_[r + m] *= inv;
-    for (std::int32_t m_i = 1; m_i < d; ++m_i) {
-      const double l_ki = L_[r + m_i];
-      double* const row_i = L_.data() + row_[row_cols_[r + m_i]] - m_i;  // row_i[m_j] = L(i, path_k[m_j])
-      for (std::int32_t m_j = m_i; m_j < d; ++m_j) row_i[m_j] -= l_ki * L_[r + m_j];
-    }
+    for (std::int32_t m = 0; m < depth_[k]; ++m) H_[row_[k] + m] = L_[row_[k] + m] = M(k, row_cols_[row_[k] + m]);
+    if (!factorRow(k)) return false;
   }
   return true;
 }
+
+bool TreeDynamics::factorRow(std::int32_t k) {
+  // rowKernel's factorization, on a row of H already in L_ (dense input).
+  double* const __restrict L = L_.data() + row_[k];
+  const std::int32_t d = depth_[k];
+  for (std::int32_t e = desc_begin_[k]; e < desc_begin_[k + 1]; ++e) {
+    const double* const __restrict L_i = L_.data() + desc_rows_[e];
+    const double l_ik = L_i[0];
+    for (std::int32_t m = 0; m < d; ++m) L[m] -= l_ik * L_i[m];
+  }
+  const double h_kk = L[0];
+  if (!(h_kk > 0.0) || !std::isfinite(h_kk)) return false;
+  const double l_kk = std::sqrt(h_kk);
+  L[0] = l_kk;
+  const double inv = 1.0 / l_kk;
+  for (std::int32_t m = 1; m < d; ++m) L[m] *= inv;
+  return true;
+}
+
+bool TreeDynamics::update(std::span<const Eigen::Isometry3d> X_WL) { return update_kernel_(*this, X_WL); }
+
+const char* TreeDynamics::kernelName() const { return update_kernel_ == &updateAvx2Fma ? "avx2+fma" : "x86-64"; }
 
 void TreeDynamics::massMatrix(Eigen::Ref<Eigen::MatrixXd> M) const {
   M.setZero();
@@ -163,7 +321,8 @@ double TreeDynamics::projectedJacobian(LinkIndex link, const Eigen::Vector3d& p_
   const Eigen::Vector3d p_x_e = p_W.cross(e_W);
   double d_dot = 0.0;
   for (const std::int32_t j : path(link)) {
-    const double J_j = e_W.dot(S_[j].linear) + p_x_e.dot(S_[j].angular);
+    const double* const S_j = S_.data() + 8 * j;
+    const double J_j = e_W.dot(Eigen::Map<const Eigen::Vector3d>(S_j + 4)) + p_x_e.dot(Eigen::Map<const Eigen::Vector3d>(S_j));
     J[j] = J_j;
     d_dot += J_j * qd[j];
   }
@@ -172,7 +331,10 @@ double TreeDynamics::projectedJacobian(LinkIndex link, const Eigen::Vector3d& p_
 
 void TreeDynamics::pointJacobian(LinkIndex link, const Eigen::Vector3d& p_W, Eigen::Ref<Eigen::Matrix3Xd> J_W) const {
   J_W.setZero();
-  for (const std::int32_t j : path(link)) J_W.col(j) = S_[j].linear + S_[j].angular.cross(p_W);  // (19)
+  for (const std::int32_t j : path(link)) {  // (19): v_j + w_j x p
+    const double* const S_j = S_.data() + 8 * j;
+    J_W.col(j) = Eigen::Map<const Eigen::Vector3d>(S_j + 4) + Eigen::Map<const Eigen::Vector3d>(S_j).cross(p_W);
+  }
 }
 
 double TreeDynamics::inverseMass(LinkIndex link, const Eigen::VectorXd& J, Eigen::VectorXd& x) const {

@@ -11,11 +11,14 @@
 ///  - World (absolute) coordinates at the origin O, as reference/dynamics (Featherstone 2008,
 ///    Ch. 10): S_i, composite inertias and forces live in one frame; H_ij = S_j^T (I^c_i S_i) for j
 ///    on the support path of i (§6.2, Table 6.2).
-///  - Factorization (Featherstone RBDA §6.5, Table 6.3, "LTL"): for k = n-1 ... 0 the row k of H
-///    is complete once every descendant of k has been folded in, which is the CRBA's own order;
-///    so each row is produced and factored in the same step. Rows are stored along the support
-///    path (entry m of row k is column path_k[m]): no fill-in, cost sum of depth^2.
-///  - Gravity: g_i = S_i^T I^c_i a_0 with a_0 = [0; -g_W] (§5.3), from the same composite.
+///  - Factorization (Featherstone RBDA §6.5, Table 6.3, "LTL"), pulled: for k = n-1 ... 0 the
+///    row k of H is complete when the CRBA reaches it, and the rows of k's descendants are final,
+///    so row k of L = (H_k - sum over descendants i of L_ik L_i,path_k) / L_kk is produced in the
+///    same step, in registers. Rows are stored along the support path (entry m of row k is column
+///    path_k[m]), from dof n-1 down to 0: no fill-in, cost sum of depth^2.
+///  - Built twice (plain x86-64; AVX2 + FMA), chosen at run time by the CPU (kernelName()).
+///  - Gravity: g_i = S_i^T I^c_i a_0 with a_0 = [0; -g_W] (§5.3) = F_f . (-g_W), from the same
+///    composite's force.
 ///  - Projected Jacobians e^T J_x (19), (23) along the support path only: e^T (v_j + w_j x p)
 ///    = e . v_j + (p x e) . w_j for S_j = [w_j; v_j].
 /// Every buffer is sized in the constructor; nothing allocates afterwards. One per thread.
@@ -33,7 +36,12 @@ namespace sca::optimized {
 
 class TreeDynamics {
  public:
-  explicit TreeDynamics(const Model& model);
+  /// update()'s build: kAuto = AVX2 + FMA where the CPU has both (chosen at run time, as the
+  /// distance kernels are), else plain x86-64; kPortable = plain x86-64 always (tests).
+  enum class Kernel { kAuto, kPortable };
+  explicit TreeDynamics(const Model& model, Kernel kernel = Kernel::kAuto);
+  /// "avx2+fma" or "x86-64".
+  const char* kernelName() const;
 
   std::int32_t dof() const { return dof_; }
   /// Support path of a link: its dofs from the nearest movable joint above it to the root
@@ -65,28 +73,34 @@ class TreeDynamics {
   double inverseMass(LinkIndex link, const Eigen::VectorXd& J, Eigen::VectorXd& x) const;
 
  private:
-  /// Motion subspace S_i = [w; v] in world coordinates at O.
-  struct Motion {
-    Eigen::Vector3d angular, linear;
-  };
-  /// Rigid-body inertia about O in world coordinates (Featherstone Ch. 2): mass, first moment
-  /// h = m c, rotational inertia about O.
-  struct SpatialInertia {
-    double mass;
-    Eigen::Vector3d h;
-    Eigen::Matrix3d I_O;
-  };
-  /// A merged body in its own frame B (the frame of the movable joint's child link).
+  /// A merged body in its own frame B (the frame of the movable joint's child link); plain
+  /// numbers so that update() reads them without Eigen temporaries.
   struct Body {
-    LinkIndex link;          ///< the link whose frame is B
-    JointType type;          ///< revolute or prismatic
-    Eigen::Vector3d axis_B;  ///< joint axis in B (= in J)
+    LinkIndex link;   ///< the link whose frame is B
+    bool revolute;    ///< revolute, else prismatic
+    double axis_B[3]; ///< joint axis in B (= in J)
     double mass;
-    Eigen::Vector3d p_B_com;
-    Eigen::Matrix3d I_com_B;  ///< about the COM, B's axes
+    double c_B[3];    ///< COM in B
+    double I_B[9];    ///< rotational inertia about the COM, B's axes (symmetric 3x3)
   };
-  /// Row k entry for column j (j on the path of k, m steps up): row_[k] + m.
-  bool factorRows();
+  /// Composite rigid-body inertia about O in W (Featherstone Ch. 2), in 4-wide columns (lane 3 of
+  /// every column 0): rotational inertia about O, then [h; m] with the first moment h = m c.
+  struct Composite {
+    double I[12];
+    double h_m[4];
+  };
+  /// Row k of L from row k of H (in L_ on entry) and the finished rows of k's descendants.
+  bool factorRow(std::int32_t k);
+  /// update(), built twice: plain x86-64 and AVX2 + FMA; the constructor picks by the CPU.
+  bool updateImpl(std::span<const Eigen::Isometry3d> X_WL);
+  /// A row deeper than the fixed-width kernels: F = I^c_k S_k as [F_n 0 F_f 0].
+  bool deepRow(std::int32_t k, const double* F);
+  static bool updateScalar(TreeDynamics& t, std::span<const Eigen::Isometry3d> X_WL);
+  static bool updateAvx2Fma(TreeDynamics& t, std::span<const Eigen::Isometry3d> X_WL);
+  /// Entries readable (and, in the row kernels, writable) past a row's end.
+  static constexpr std::int32_t kRowPad = 16;
+
+  bool (*update_kernel_)(TreeDynamics&, std::span<const Eigen::Isometry3d>) = nullptr;
 
   std::int32_t dof_ = 0;
   Eigen::Vector3d gravity_W_;
@@ -95,12 +109,16 @@ class TreeDynamics {
   std::vector<std::int32_t> depth_;       ///< path length of dof k (k itself included)
   std::vector<std::int32_t> row_;         ///< per dof: start of its row in H_ / L_ (+1 entry)
   std::vector<std::int32_t> row_cols_;    ///< per row entry: the column (dof) it stands for
+  /// Per dof k (+1): range in desc_rows_ of k's descendants i, each as the index in L_ of
+  /// L(i, k): row i from there on holds L(i, j) for j = k and its ancestors, in row k's order.
+  std::vector<std::int32_t> desc_begin_;
+  std::vector<std::int32_t> desc_rows_;
   std::vector<std::int32_t> link_path_;   ///< per link (+1): range in path_
   std::vector<std::int32_t> path_;
 
   // Per cycle.
-  std::vector<Motion> S_;
-  std::vector<SpatialInertia> I_comp_;
+  std::vector<double> S_;  ///< per dof S = [w; v] at O in W, as w0 w1 w2 0 v0 v1 v2 0
+  std::vector<Composite> I_comp_;
   std::vector<double> H_;  ///< rows of M along the support paths
   std::vector<double> L_;  ///< the same rows of L (M = L^T L)
   Eigen::VectorXd g_;
