@@ -2,14 +2,20 @@
 // of Pipeline "optimized" (the same code on one core): on the standard workload with random
 // velocities, along a trajectory with brakes and resets, and on bad inputs; its step() allocates
 // nothing; and many pipelines can be created and destroyed (the worker joins).
+#include <pthread.h>
+#include <sched.h>
+
+#include <atomic>
 #include <cstring>
 #include <limits>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "optimized/pipeline/dynamics_worker.hpp"
 #include "sca/model_io.hpp"
 #include "sca/pipeline.hpp"
 #include "sca/workload.hpp"
@@ -104,6 +110,33 @@ TEST(Optimized2Core, CreatedAndDestroyedRepeatedly) {
     CycleOutput out = pipeline->makeOutput();
     if (k % 2 == 0) pipeline->step(in, out);  // and destroyed right after (or without a cycle)
   }
+}
+
+// A control thread that pinned itself to one CPU before making the pipeline (the usual real-time
+// set-up) must still get its worker on another CPU: the worker may not take its choices from the
+// caller's own one-CPU mask (it did, ran unpinned on the caller's CPU, and the two threads spun
+// against each other: 4 ms a cycle in cycle_bench).
+TEST(Optimized2Core, WorkerFindsAnotherCpuWhenTheCallerIsPinned) {
+  if (std::thread::hardware_concurrency() < 2) GTEST_SKIP() << "one CPU: the worker runs its job inline";
+  cpu_set_t saved;
+  ASSERT_EQ(pthread_getaffinity_np(pthread_self(), sizeof(saved), &saved), 0);
+  const int here = sched_getcpu();
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  CPU_SET(here, &one);
+  ASSERT_EQ(pthread_setaffinity_np(pthread_self(), sizeof(one), &one), 0);
+  {
+    std::atomic<int> runs{0};
+    optimized::DynamicsWorker worker([&runs] { runs.fetch_add(1, std::memory_order_relaxed); });
+    EXPECT_GE(worker.cpu(), 0) << "no second CPU found";
+    EXPECT_NE(worker.cpu(), here);
+    for (int k = 0; k < 100; ++k) {
+      worker.start();
+      worker.wait();
+    }
+    EXPECT_EQ(runs.load(), 100);
+  }
+  pthread_setaffinity_np(pthread_self(), sizeof(saved), &saved);
 }
 
 }  // namespace

@@ -16,35 +16,47 @@ namespace sca::optimized {
 static_assert(std::atomic<std::uint64_t>::is_always_lock_free, "the hand-off must not take a lock");
 
 namespace {
-/// An allowed CPU other than the caller's, or -1.
-int otherCpu() {
-  cpu_set_t allowed;
-  if (sched_getaffinity(0, sizeof(allowed), &allowed) != 0) return -1;
+/// Pins `thread` to a CPU other than the caller's current one: the first that the kernel accepts
+/// (the process's cpuset decides). Not derived from the caller's own affinity mask, which may be
+/// that one CPU when a control thread pinned itself before making the pipeline. Returns the CPU,
+/// or -1 when none is accepted.
+int pinToAnotherCpu(pthread_t thread) {
   const int here = sched_getcpu();
-  for (int c = 0; c < CPU_SETSIZE; ++c)
-    if (CPU_ISSET(c, &allowed) && c != here) return c;
+  for (int c = 0; c < CPU_SETSIZE; ++c) {
+    if (c == here) continue;
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(c, &set);
+    if (pthread_setaffinity_np(thread, sizeof(set), &set) == 0) return c;
+  }
   return -1;
 }
 }  // namespace
 
-DynamicsWorker::DynamicsWorker(std::function<void()> job) : job_(std::move(job)), cpu_(otherCpu()) {
+DynamicsWorker::DynamicsWorker(std::function<void()> job) : job_(std::move(job)) {
   thread_ = std::thread([this] { run(); });
-  if (cpu_ >= 0) {
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    CPU_SET(cpu_, &set);
-    if (pthread_setaffinity_np(thread_.native_handle(), sizeof(set), &set) != 0) cpu_ = -1;
+  cpu_ = pinToAnotherCpu(thread_.native_handle());
+  if (cpu_ < 0) {  // no second CPU: no thread, the job runs inline (see the header)
+    stop_.store(true, std::memory_order_release);
+    thread_.join();
   }
 }
 
 DynamicsWorker::~DynamicsWorker() {
   stop_.store(true, std::memory_order_release);
-  thread_.join();
+  if (thread_.joinable()) thread_.join();
 }
 
-void DynamicsWorker::start() { requested_.store(++sequence_, std::memory_order_release); }
+void DynamicsWorker::start() {
+  if (cpu_ < 0) {
+    job_();
+    return;
+  }
+  requested_.store(++sequence_, std::memory_order_release);
+}
 
 void DynamicsWorker::wait() {
+  if (cpu_ < 0) return;
   while (finished_.load(std::memory_order_acquire) != sequence_) SCA_CPU_RELAX();
 }
 

@@ -6,6 +6,9 @@
 /// only, std::atomic, lock-free on every supported target): no lock, no allocation, no system
 /// call per cycle. Both sides spin (with a pause instruction) while waiting; the worker yields
 /// its time slice every few thousand spins so that an oversubscribed machine still progresses.
+/// Where no second CPU can be had (a one-CPU process, or a cpuset that holds only the caller's
+/// CPU) there is no thread: start() runs the job inline and wait() returns at once, so the cycle
+/// is the one-core cycle instead of two threads spinning against each other on one core.
 
 #include <atomic>
 #include <cstdint>
@@ -26,7 +29,7 @@ class DynamicsWorker {
   void start();
   /// Waits until the job of the last start() has finished (acquire: its writes are visible).
   void wait();
-  /// CPU the worker is pinned to, or -1 where it could not be pinned (one allowed CPU).
+  /// CPU the worker is pinned to, or -1 where there is no second CPU (the job then runs inline).
   int cpu() const { return cpu_; }
 
  private:
