@@ -94,14 +94,25 @@ Comparison compare(const Model& model, const CycleOutput& r, const CycleOutput& 
                    DynamicsBackend& dynamics, const std::string& tag, const std::string& what) {
   Comparison result;
   int& failures = result.failures;
-  std::string where;  // the pair being compared, for the failure message
+  // The pair being compared (r's and o's contact), described only when a check fails.
+  const ContactPair* pair_r = nullptr;
+  const ContactPair* pair_o = nullptr;
+  auto where = [&]() -> std::string {
+    if (pair_r == nullptr) return "";
+    char buffer[256];
+    std::snprintf(buffer, sizeof buffer, " pair %s|%s d %.6g |dp_a| %.2e |dp_b| %.2e |de| %.2e",
+                  model.volumes[pair_r->volume_a].name.c_str(), model.volumes[pair_r->volume_b].name.c_str(),
+                  pair_r->world.distance, (pair_r->world.p_W_a - pair_o->world.p_W_a).norm(),
+                  (pair_r->world.p_W_b - pair_o->world.p_W_b).norm(), (pair_r->world.e_W - pair_o->world.e_W).norm());
+    return buffer;
+  };
   auto check = [&](const std::string& quantity, double ref, double opt) {
     const double e = rel(ref, opt);
     double& w = worst()[tag + " " + quantity];
     w = std::max(w, e);
     if (!(e <= kRelTol) || !std::isfinite(opt)) {
       ++failures;
-      ADD_FAILURE() << what << where << ": " << quantity << " ref " << ref << " opt " << opt;
+      ADD_FAILURE() << what << where() << ": " << quantity << " ref " << ref << " opt " << opt;
     }
   };
   EXPECT_EQ(r.n_pairs, o.n_pairs) << what;
@@ -145,14 +156,8 @@ Comparison compare(const Model& model, const CycleOutput& r, const CycleOutput& 
                                   << a.d_ke << "/" << b.d_ke << " d_dot " << a.d_dot_a << "/" << b.d_dot_a << " "
                                   << a.d_dot_b << "/" << b.d_dot_b;
     failures += (a.action != b.action);
-    const ContactPair& ca = r.contacts[k];
-    const ContactPair& cb = o.contacts[j];
-    char buffer[256];
-    std::snprintf(buffer, sizeof buffer, " pair %s|%s d %.6g |dp_a| %.2e |dp_b| %.2e |de| %.2e",
-                  model.volumes[a.volume_a].name.c_str(), model.volumes[a.volume_b].name.c_str(), a.distance,
-                  (ca.world.p_W_a - cb.world.p_W_a).norm(), (ca.world.p_W_b - cb.world.p_W_b).norm(),
-                  (ca.world.e_W - cb.world.e_W).norm());
-    where = buffer;
+    pair_r = &r.contacts[k];
+    pair_o = &o.contacts[j];
     check("distance", a.distance, b.distance);
     check("force", a.force, b.force);
     check("damping", a.damping, b.damping);
@@ -164,7 +169,7 @@ Comparison compare(const Model& model, const CycleOutput& r, const CycleOutput& 
     check("d_ke", a.d_ke, b.d_ke);
     check("d_os", a.d_os, b.d_os);
   }
-  where.clear();
+  pair_r = pair_o = nullptr;
   if (!result.set_differs) {
     for (Eigen::Index i = 0; i < r.tau_coll.size(); ++i) {
       check("tau_coll", r.tau_coll[i], o.tau_coll[i]);
