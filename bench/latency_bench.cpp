@@ -3,13 +3,16 @@
 // sampled at the model's cycle period (bench/support/trajectory.hpp), each cycle timed on its own
 // with steady_clock; then the same with the caches flushed before every cycle (a write over a
 // buffer larger than the last-level cache: a cold worst case; default 10,000 cycles, since each
-// flush costs about a millisecond). Prints p50 / p99 / p99.9 / max and writes JSON with the
-// percentiles and a log-spaced histogram; scripts/latency_report.py turns it into
-// results/latency.md and results/latency.png.
+// flush costs about a millisecond); then the code's own cost with the machine's noise taken out:
+// P passes (default 7) over one period of the trajectory, each cycle's time the minimum over the
+// passes (an interrupt or a neighbour on a shared machine delays a cycle in one pass, rarely in
+// all). Prints p50 / p99 / p99.9 / max and writes JSON with the percentiles and a log-spaced
+// histogram; scripts/latency_report.py turns it into results/latency.md and results/latency.png.
 //
 //   latency_bench [--sca_model=PATH] [--latency_cycles=N] [--latency_flush_cycles=N]
 //                 [--latency_flush_bytes=B] [--latency_out=FILE.json] [--latency_filter=NAME[,NAME...]]
 //                 [--latency_cpu=K]   (pin the cycle thread to CPU K)
+//                 [--latency_passes=P]  (0: no minimum-of-passes run)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -18,6 +21,7 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <pthread.h>
 #include <sched.h>
@@ -33,6 +37,7 @@ namespace {
 struct Run {
   std::string implementation;
   bool flushed = false;
+  std::size_t passes = 1;  ///< > 1: each cycle's time is its minimum over this many passes
   std::size_t cycles = 0;
   double p50 = 0, p90 = 0, p99 = 0, p999 = 0, max = 0, mean = 0;  // [ns]
   std::vector<std::size_t> histogram;  // log-spaced bins, see kBin*
@@ -53,8 +58,11 @@ double percentile(std::vector<double>& sorted, double p) {
   return sorted[std::min(k, sorted.size() - 1)];
 }
 
+/// `cycles` consecutive cycles from t = 0, `passes` times (the pipeline reset before each pass);
+/// a cycle's time is its minimum over the passes; brakes and max-force cycles are counted in the
+/// first pass.
 Run measure(const sca::Model& model, const std::string& implementation, std::size_t cycles, bool flush,
-            std::vector<unsigned char>& flush_buffer) {
+            std::size_t passes, std::vector<unsigned char>& flush_buffer) {
   sca::PipelineOptions options;
   options.implementation = implementation;
   const auto pipeline = sca::makePipeline(model, options);
@@ -62,10 +70,11 @@ Run measure(const sca::Model& model, const std::string& implementation, std::siz
   const sca::bench::EntanglingTrajectory trajectory(model);
   Eigen::VectorXd q = Eigen::VectorXd::Zero(model.dof()), qd = q;  // the input's views read these
   const sca::CycleInput in{q, qd};
-  std::vector<double> ns(cycles);
+  std::vector<double> ns(cycles, std::numeric_limits<double>::infinity());
   Run run;
   run.implementation = implementation;
   run.flushed = flush;
+  run.passes = passes;
   run.cycles = cycles;
   const double period = model.params.cycle_period;
   // Warm-up: one trajectory second, untimed.
@@ -73,23 +82,25 @@ Run measure(const sca::Model& model, const std::string& implementation, std::siz
     trajectory.sample(static_cast<double>(k) * period, q, qd);
     pipeline->step(in, out);
   }
-  pipeline->reset();
   unsigned char sink = 0;
-  for (std::size_t k = 0; k < cycles; ++k) {
-    trajectory.sample(static_cast<double>(k) * period, q, qd);
-    if (flush) {
-      for (std::size_t b = 0; b < flush_buffer.size(); b += 64) flush_buffer[b] = static_cast<unsigned char>(k + b);
-      sink ^= flush_buffer[k % flush_buffer.size()];
+  for (std::size_t pass = 0; pass < passes; ++pass) {
+    pipeline->reset();
+    for (std::size_t k = 0; k < cycles; ++k) {
+      trajectory.sample(static_cast<double>(k) * period, q, qd);
+      if (flush) {
+        for (std::size_t b = 0; b < flush_buffer.size(); b += 64) flush_buffer[b] = static_cast<unsigned char>(k + b);
+        sink ^= flush_buffer[k % flush_buffer.size()];
+      }
+      const auto t0 = std::chrono::steady_clock::now();
+      const sca::CycleMode mode = pipeline->step(in, out);
+      const auto t1 = std::chrono::steady_clock::now();
+      ns[k] = std::min(ns[k], std::chrono::duration<double, std::nano>(t1 - t0).count());
+      if (mode == sca::CycleMode::kBrakesEngaged) {
+        run.brakes += pass == 0;
+        pipeline->reset();  // keep measuring the full cycle (a latched brake would short-cut it)
+      }
+      run.max_force += pass == 0 && mode == sca::CycleMode::kMaxForce;
     }
-    const auto t0 = std::chrono::steady_clock::now();
-    const sca::CycleMode mode = pipeline->step(in, out);
-    const auto t1 = std::chrono::steady_clock::now();
-    ns[k] = std::chrono::duration<double, std::nano>(t1 - t0).count();
-    if (mode == sca::CycleMode::kBrakesEngaged) {
-      ++run.brakes;
-      pipeline->reset();  // keep measuring the full cycle (a latched brake would short-cut it)
-    }
-    run.max_force += mode == sca::CycleMode::kMaxForce;
   }
   benchmark::DoNotOptimize(sink);
   run.histogram.assign(kBins, 0);
@@ -111,7 +122,7 @@ Run measure(const sca::Model& model, const std::string& implementation, std::siz
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::size_t cycles = 100'000, flush_cycles = 10'000, flush_bytes = 64u << 20;
+  std::size_t cycles = 100'000, flush_cycles = 10'000, flush_bytes = 64u << 20, passes = 7;
   std::string out_path, filter;
   int cpu = -1;
   int kept = 1;
@@ -127,6 +138,7 @@ int main(int argc, char** argv) {
     else if (const char* v = value("--latency_out=")) out_path = v;
     else if (const char* v = value("--latency_filter=")) filter = v;
     else if (const char* v = value("--latency_cpu=")) cpu = std::atoi(v);
+    else if (const char* v = value("--latency_passes=")) passes = std::strtoul(v, nullptr, 10);
     else argv[kept++] = argv[i];
   }
   argc = kept;
@@ -144,17 +156,23 @@ int main(int argc, char** argv) {
   // The standard workload: the first model of the list (the Justin-like model unless --sca_model).
   const sca::bench::BenchContext& ctx = sca::bench::initialize(&argc, argv).front();
   std::vector<unsigned char> flush_buffer(std::max<std::size_t>(flush_bytes, 64));
+  // One trajectory period in cycles, for the minimum-of-passes run.
+  const auto period_cycles = static_cast<std::size_t>(
+      std::llround(sca::bench::EntanglingTrajectory::kPeriod / ctx.model.params.cycle_period));
+  struct Series {
+    bool flush;
+    std::size_t cycles, passes;
+  };
   std::vector<Run> runs;
-  for (const bool flush : {false, true}) {
-    const std::size_t n = flush ? flush_cycles : cycles;
-    if (n == 0) continue;
+  for (const Series& series : {Series{false, cycles, 1}, Series{true, flush_cycles, 1}, Series{false, period_cycles, passes}}) {
+    if (series.cycles == 0 || series.passes == 0) continue;
     for (const auto& p : sca::pipelineImplementations()) {
       if (!filter.empty() && ("," + filter + ",").find("," + p.name + ",") == std::string::npos) continue;
-      runs.push_back(measure(ctx.model, p.name, n, flush, flush_buffer));
+      runs.push_back(measure(ctx.model, p.name, series.cycles, series.flush, series.passes, flush_buffer));
       const Run& r = runs.back();
+      const std::string condition = r.passes > 1 ? "min of " + std::to_string(r.passes) : r.flushed ? "flushed" : "warm";
       std::printf("%-18s %-9s %7zu cycles  p50 %8.0f ns  p99 %8.0f ns  p99.9 %8.0f ns  max %9.0f ns  (brakes %zu)\n",
-                  r.implementation.c_str(), r.flushed ? "flushed" : "warm", r.cycles, r.p50, r.p99, r.p999, r.max,
-                  r.brakes);
+                  r.implementation.c_str(), condition.c_str(), r.cycles, r.p50, r.p99, r.p999, r.max, r.brakes);
       std::fflush(stdout);
     }
   }
@@ -168,7 +186,7 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const Run& r = runs[i];
       f << "    {\"implementation\": \"" << r.implementation << "\", \"flushed\": " << (r.flushed ? "true" : "false")
-        << ", \"cycles\": " << r.cycles << ", \"p50_ns\": " << r.p50 << ", \"p90_ns\": " << r.p90
+        << ", \"passes\": " << r.passes << ", \"cycles\": " << r.cycles << ", \"p50_ns\": " << r.p50 << ", \"p90_ns\": " << r.p90
         << ", \"p99_ns\": " << r.p99 << ", \"p999_ns\": " << r.p999 << ", \"max_ns\": " << r.max
         << ", \"mean_ns\": " << r.mean << ", \"brakes\": " << r.brakes << ", \"max_force\": " << r.max_force
         << ", \"histogram\": [";

@@ -18,7 +18,8 @@ namespace sca::bench {
 
 class EntanglingTrajectory {
  public:
-  explicit EntanglingTrajectory(const Model& model, double period_s = 5.0) : period_(period_s) {
+  static constexpr double kPeriod = 5.0;  ///< T [s], the default
+  explicit EntanglingTrajectory(const Model& model, double period_s = kPeriod) : period_(period_s) {
     std::uint64_t state = 2011;
     const NamedConfiguration* home = model.findConfiguration("home");
     const NamedConfiguration* crossed = model.findConfiguration("arms_crossed");
