@@ -40,6 +40,10 @@ namespace {
 // difference of the solves (PairMotion::inv_mass_rel), so the cancellation that a + b - 2 c
 // suffered for two points close together on one chain (1.9e-6 at 1e6 N s/m) is gone (8e-11).
 constexpr double kRelTol = 1e-9;
+/// Witness points [m] and directions of the two distance backends, for unique closest points of
+/// hulls: equivalence_distance_test's "gjk" bounds (the closed forms are held to 1e-9 there).
+constexpr double kGeometryPoint = 1e-8;
+constexpr double kGeometryDirection = 1e-8;
 
 const Model& justin() {
   static const Model model = loadModel(test::modelsDir() / "justin");
@@ -102,11 +106,12 @@ struct Comparison {
 /// built on it. Measured (20,000 configurations, SCA_LONG_TESTS=1, chest|head at d = 0.08 m):
 /// witness points 7.6e-13 m and directions 1.2e-11 apart give 8,923,657.59 vs 8,923,657.61 kg,
 /// 2e-9 relative. A check that fails end to end (r vs o) passes only if both hold:
-///  - the pipelines agree on the same geometry: o vs g within kRelTol, as strict as ever;
-///  - the reference pipeline itself moves as far when given o's geometry:
-///    |r - o| <= |r - g| + kRelTol max(1, |r|).
+///  - the two distance backends' contact geometry of the pair agrees within the bounds
+///    equivalence_distance_test holds them to for unique closest points (kGeometryPoint,
+///    kGeometryDirection); for the torques, that of every pair;
+///  - the pipelines agree on the same geometry: o vs g within kRelTol, as strict as ever.
 /// Such checks are counted ("excused by the geometry") and their end-to-end worst is reported
-/// apart; the distance backends are held to their own tolerances in equivalence_distance_test.
+/// apart, as is o vs g for every check ("on the same geometry").
 Comparison compare(const Model& model, const CycleOutput& r, const CycleOutput& o, const Eigen::VectorXd& q,
                    DynamicsBackend& dynamics, const std::string& tag, const std::string& what,
                    const CycleOutput* g = nullptr) {
@@ -125,6 +130,8 @@ Comparison compare(const Model& model, const CycleOutput& r, const CycleOutput& 
     return buffer;
   };
   // same_geometry: the quantity in g (nullptr: no g, or the pair is not in g's n_p set).
+  // geometry_close: the contact geometry the quantity depends on agrees within kGeometry*.
+  bool geometry_close = false;
   auto check = [&](const std::string& quantity, double ref, double opt, const double* same_geometry = nullptr) {
     const double e = rel(ref, opt);
     double& w = worst()[tag + " " + quantity];
@@ -136,10 +143,9 @@ Comparison compare(const Model& model, const CycleOutput& r, const CycleOutput& 
       w = std::max(w, e);
       return;
     }
-    if (same_geometry != nullptr && std::isfinite(opt)) {
+    if (same_geometry != nullptr && geometry_close && std::isfinite(opt)) {
       const double e_pipeline = rel(*same_geometry, opt);
-      const bool geometry = std::abs(ref - opt) <= std::abs(ref - *same_geometry) + kRelTol * std::max(1.0, std::abs(ref));
-      if (e_pipeline <= kRelTol && geometry) {
+      if (e_pipeline <= kRelTol) {
         w = std::max(w, e_pipeline);
         double& w_end = worst()[tag + " " + quantity + " end to end, excused by the geometry"];
         w_end = std::max(w_end, e);
@@ -177,6 +183,7 @@ Comparison compare(const Model& model, const CycleOutput& r, const CycleOutput& 
   // two tied pairs. An unmatched pair must tie (within 1e-12 m) with an unmatched pair of the
   // other output; the torques are then compared on the common pairs (each output minus the
   // torques of its own unmatched pairs), and the configuration is counted (bounded by the tests).
+  bool all_geometry_close = true;  // every matched pair's, for the torques
   std::vector<std::size_t> match(r.n_pairs, o.n_pairs);  // r rank -> o rank (o.n_pairs: none)
   std::vector<bool> used(o.n_pairs, false);
   for (std::size_t k = 0; k < r.n_pairs; ++k) {
@@ -199,6 +206,10 @@ Comparison compare(const Model& model, const CycleOutput& r, const CycleOutput& 
     failures += (a.action != b.action);
     pair_r = &r.contacts[k];
     pair_o = &o.contacts[j];
+    geometry_close = std::max((pair_r->world.p_W_a - pair_o->world.p_W_a).norm(),
+                              (pair_r->world.p_W_b - pair_o->world.p_W_b).norm()) <= kGeometryPoint &&
+                     (pair_r->world.e_W - pair_o->world.e_W).norm() <= kGeometryDirection;
+    all_geometry_close &= geometry_close;
     const PairReport* c = nullptr;  // the same pair in g
     if (g != nullptr && g->n_pairs == r.n_pairs)
       for (std::size_t m = 0; m < g->n_pairs && c == nullptr; ++m)
@@ -216,6 +227,7 @@ Comparison compare(const Model& model, const CycleOutput& r, const CycleOutput& 
     check("d_os", a.d_os, b.d_os, in_g(&PairReport::d_os));
   }
   pair_r = pair_o = nullptr;
+  geometry_close = all_geometry_close;
   if (!result.set_differs) {
     const bool g_same_set = g != nullptr && g->n_pairs == r.n_pairs;  // else g's torques are another sum
     for (Eigen::Index i = 0; i < r.tau_coll.size(); ++i) {
