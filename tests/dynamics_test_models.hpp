@@ -43,7 +43,9 @@ inline Model randomChain(std::uint32_t seed, int n, int prismatic_every = 0) {
   LinkIndex parent = 0;
   for (int i = 0; i < n; ++i) {
     const bool prismatic = prismatic_every > 0 && i % prismatic_every == prismatic_every - 1;
-    parent = b.addLink("l" + std::to_string(i), parent, prismatic ? JointType::kPrismatic : JointType::kRevolute,
+    std::string name = "l";  // not "l" + to_string(i): GCC 12's false -Wrestrict (PR 105329)
+    name += std::to_string(i);
+    parent = b.addLink(name, parent, prismatic ? JointType::kPrismatic : JointType::kRevolute,
                        randomPose(rng), randomUnit(rng), randomInertia(rng));
   }
   return b.finish();

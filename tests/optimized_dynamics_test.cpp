@@ -83,6 +83,17 @@ void compareWithReference(const Model& model, const std::string& what, int sampl
       const double e_inv = std::max(std::abs(inv_fused - inv_ref), std::abs(inv_dense - inv_ref)) / std::max(inv_ref, 1e-12);
       EXPECT_LT(e_inv, 1e-10) << what << " link " << link;
       worst.inv_mass = std::max(worst.inv_mass, e_inv);
+      // pointMotion, the cycle's one-pass form, is bitwise projectedJacobian + inverseMass, and
+      // writes nothing off the path.
+      Eigen::VectorXd J_one = Eigen::VectorXd::Constant(n, 7.0), x_one = Eigen::VectorXd::Constant(n, 7.0);
+      const optimized::TreeDynamics::PointMotion one = tree.pointMotion(l, p_W, e, qd, J_one, x_one);
+      EXPECT_EQ(one.d_dot, d_dot) << what << " link " << link;
+      EXPECT_EQ(one.inv_mass, inv_fused) << what << " link " << link;
+      for (Eigen::Index j = 0; j < n; ++j) {
+        const bool on_path = std::find(tree.path(l).begin(), tree.path(l).end(), j) != tree.path(l).end();
+        EXPECT_EQ(J_one[j], on_path ? J[j] : 7.0) << what << " link " << link << " dof " << j;
+        EXPECT_EQ(x_one[j], on_path ? x[j] : 7.0) << what << " link " << link << " dof " << j;
+      }
     }
   }
 }

@@ -2,6 +2,7 @@
 #include "support/synthetic_robot.hpp"
 
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -10,6 +11,16 @@
 
 namespace sca::bench {
 namespace {
+
+CollisionVolume syntheticVolume(std::string name, LinkIndex link, double radius, std::vector<Eigen::Vector3d> points) {
+  CollisionVolume v;
+  v.name = std::move(name);
+  v.link = link;
+  v.radius = radius;
+  v.p_L = std::move(points);
+  v.source = "synthetic";
+  return v;
+}
 
 Inertia cylinderInertia(double radius, double length) {
   Inertia I;
@@ -46,7 +57,7 @@ Model syntheticHumanoid(int arms, int fingers) {
     return j.child_link;
   };
   auto capsule = [&](const std::string& name, LinkIndex link, double radius, double length) {
-    m.volumes.push_back({name, link, radius, {Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, length)}, 0.0, "synthetic"});
+    m.volumes.push_back(syntheticVolume(name, link, radius, {Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, length)}));
   };
   auto along = [](double z) { return Eigen::Isometry3d(Eigen::Translation3d(0, 0, z)); };
   // Torso: yaw, pitch, yaw; head on top.
@@ -61,7 +72,7 @@ Model syntheticHumanoid(int arms, int fingers) {
     z += torso_len[t];
   }
   const LinkIndex head = addLink("head", torso, along(torso_len[2] + 0.05), Eigen::Vector3d::UnitY(), cylinderInertia(0.09, 0.15));
-  m.volumes.push_back({"head", head, 0.05, {{-0.05, -0.05, 0.05}, {0.05, -0.05, 0.05}, {-0.05, 0.05, 0.15}, {0.05, 0.05, 0.15}}, 0.0, "synthetic"});
+  m.volumes.push_back(syntheticVolume("head", head, 0.05, {{-0.05, -0.05, 0.05}, {0.05, -0.05, 0.05}, {-0.05, 0.05, 0.15}, {0.05, 0.05, 0.15}}));
 
   Eigen::VectorXd home_q, crossed_q;
   std::vector<std::pair<std::int32_t, double>> crossed_values;
@@ -93,7 +104,7 @@ Model syntheticHumanoid(int arms, int fingers) {
     const LinkIndex hand = addLink(arm + "hand", link, along(arm_len[6]), Eigen::Vector3d::UnitX(), cylinderInertia(0.05, 0.12));
     std::vector<Eigen::Vector3d> box;
     for (int c = 0; c < 8; ++c) box.emplace_back((c & 1) ? 0.04 : -0.04, (c & 2) ? 0.02 : -0.02, (c & 4) ? 0.12 : 0.0);
-    m.volumes.push_back({arm + "hand", hand, 0.01, box, 0.0, "synthetic"});
+    m.volumes.push_back(syntheticVolume(arm + "hand", hand, 0.01, box));
     for (int f = 0; f < fingers; ++f) {
       const double x = fingers == 1 ? 0.0 : -0.035 + 0.07 * f / (fingers - 1);
       LinkIndex phalanx = hand;

@@ -86,6 +86,8 @@ TreeDynamics::TreeDynamics(const Model& model, Kernel kernel) : dof_(model.dof()
   H_.assign(row_entries + kRowPad, 0.0);
   L_.assign(row_entries + kRowPad, 0.0);
   g_ = Eigen::VectorXd::Zero(dof_);
+  const std::int32_t max_depth = dof_ == 0 ? 0 : *std::max_element(depth_.begin(), depth_.end());
+  path_x_.assign(static_cast<std::size_t>(max_depth) + 8, 0.0);
   const bool avx2_fma = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
   update_kernel_ = kernel == Kernel::kAuto && avx2_fma ? &updateAvx2Fma : &updateScalar;
 }
@@ -337,21 +339,75 @@ void TreeDynamics::pointJacobian(LinkIndex link, const Eigen::Vector3d& p_W, Eig
   }
 }
 
+namespace {
+
+/// Back substitution L^T x = J^T along a support path p (bottom-up), on the path-local copy xs
+/// (xs[s] stands for dof p[s]; readable and writable up to n rounded up to 4, plus 4): row p[s]
+/// of L holds L(p[s], p[s + m]) at m, contiguous, so each step is one contiguous axpy, in blocks
+/// of 4 (reads up to 3 entries past a row's end, which kRowPad allows; writes land in xs's
+/// padding). Same operations in the same order as the plain loop: only FMA (AVX2 build) rounds
+/// differently. @return |x|^2.
+[[gnu::always_inline]] inline double solvePathImpl(const double* L, const std::int32_t* row, const std::int32_t* p,
+                                                   std::int32_t n, double* __restrict xs) {
+  double sum = 0.0;
+  for (std::int32_t s = 0; s < n; ++s) {
+    const double* const __restrict row_i = L + row[p[s]];
+    const double x_i = xs[s] / row_i[0];
+    xs[s] = x_i;
+    sum += x_i * x_i;
+    const v4d x4 = splat(x_i);
+    for (std::int32_t m = 1; s + m < n; m += 4) store4(xs + s + m, load4(xs + s + m) - load4(row_i + m) * x4);
+  }
+  return sum;
+}
+
+double solvePathScalar(const double* L, const std::int32_t* row, const std::int32_t* p, std::int32_t n, double* xs) {
+  return solvePathImpl(L, row, p, n, xs);
+}
+__attribute__((target("avx2,fma"), optimize("fp-contract=fast"))) double solvePathAvx2Fma(
+    const double* L, const std::int32_t* row, const std::int32_t* p, std::int32_t n, double* xs) {
+  return solvePathImpl(L, row, p, n, xs);
+}
+
+}  // namespace
+
+double TreeDynamics::solvePath(std::span<const std::int32_t> p, double* xs) const {
+  const auto n = static_cast<std::int32_t>(p.size());
+  return update_kernel_ == &updateAvx2Fma ? solvePathAvx2Fma(L_.data(), row_.data(), p.data(), n, xs)
+                                          : solvePathScalar(L_.data(), row_.data(), p.data(), n, xs);
+}
+
+TreeDynamics::PointMotion TreeDynamics::pointMotion(LinkIndex link, const Eigen::Vector3d& p_W,
+                                                    const Eigen::Vector3d& e_W,
+                                                    const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::VectorXd& J,
+                                                    Eigen::VectorXd& x) const {
+  // projectedJacobian's J, written to J and to the path-local copy inverseMass would make.
+  const std::span<const std::int32_t> p = path(link);
+  const Eigen::Vector3d p_x_e = p_W.cross(e_W);
+  double* const xs = path_x_.data();
+  PointMotion m;
+  for (std::size_t s = 0; s < p.size(); ++s) {
+    const std::int32_t j = p[s];
+    const double* const S_j = S_.data() + 8 * j;
+    const double J_j = e_W.dot(Eigen::Map<const Eigen::Vector3d>(S_j + 4)) + p_x_e.dot(Eigen::Map<const Eigen::Vector3d>(S_j));
+    J[j] = J_j;
+    xs[s] = J_j;
+    m.d_dot += J_j * qd[j];
+  }
+  m.inv_mass = solvePath(p, xs);
+  for (std::size_t s = 0; s < p.size(); ++s) x[p[s]] = xs[s];
+  return m;
+}
+
 double TreeDynamics::inverseMass(LinkIndex link, const Eigen::VectorXd& J, Eigen::VectorXd& x) const {
   // Back substitution L^T x = J^T along the path, descendants first: row j of L^T holds L_jj and
   // L_ij for the descendants i of j, so entries off the path stay 0.     (25)
   const std::span<const std::int32_t> p = path(link);
   const auto n = static_cast<std::int32_t>(p.size());
-  for (std::int32_t s = 0; s < n; ++s) x[p[s]] = J[p[s]];
-  double sum = 0.0;
-  for (std::int32_t s = 0; s < n; ++s) {
-    const std::int32_t i = p[s];
-    const double* const row_i = L_.data() + row_[i];  // row_i[m] = L(i, m-th ancestor of i) = L(i, p[s + m])
-    const double x_i = x[i] / row_i[0];
-    x[i] = x_i;
-    sum += x_i * x_i;
-    for (std::int32_t m = 1; s + m < n; ++m) x[p[s + m]] -= row_i[m] * x_i;
-  }
+  double* const xs = path_x_.data();
+  for (std::int32_t s = 0; s < n; ++s) xs[s] = J[p[s]];
+  const double sum = solvePath(p, xs);
+  for (std::int32_t s = 0; s < n; ++s) x[p[s]] = xs[s];
   return sum;
 }
 

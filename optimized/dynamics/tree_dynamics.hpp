@@ -66,6 +66,14 @@ class TreeDynamics {
   /// untouched); returns the contact speed e^T J_x q_dot (23).
   double projectedJacobian(LinkIndex link, const Eigen::Vector3d& p_W, const Eigen::Vector3d& e_W,
                            const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::VectorXd& J) const;
+  /// projectedJacobian and inverseMass in one pass over the path (the optimized cycle's per-point
+  /// step): J and x as there, for the dofs on the path of `link` (others untouched).
+  struct PointMotion {
+    double d_dot = 0.0;     ///< e^T J_x q_dot (23)
+    double inv_mass = 0.0;  ///< J M^-1 J^T = |L^-T J^T|^2 (25)
+  };
+  PointMotion pointMotion(LinkIndex link, const Eigen::Vector3d& p_W, const Eigen::Vector3d& e_W,
+                          const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::VectorXd& J, Eigen::VectorXd& x) const;
   /// World-frame point Jacobian J_x (19) of p_W on `link` (columns off the path zeroed).
   void pointJacobian(LinkIndex link, const Eigen::Vector3d& p_W, Eigen::Ref<Eigen::Matrix3Xd> J_W) const;
   /// J M^-1 J^T = |L^-T J^T|^2 (25) for J non-zero on the support path of `link` only: the
@@ -99,6 +107,8 @@ class TreeDynamics {
   static bool updateAvx2Fma(TreeDynamics& t, std::span<const Eigen::Isometry3d> X_WL);
   /// Entries readable (and, in the row kernels, writable) past a row's end.
   static constexpr std::int32_t kRowPad = 16;
+  /// L^T x = J^T along the path p on its path-local copy xs (path_x_), by the CPU's kernel; |x|^2.
+  double solvePath(std::span<const std::int32_t> p, double* xs) const;
 
   bool (*update_kernel_)(TreeDynamics&, std::span<const Eigen::Isometry3d>) = nullptr;
 
@@ -122,6 +132,8 @@ class TreeDynamics {
   std::vector<double> H_;  ///< rows of M along the support paths
   std::vector<double> L_;  ///< the same rows of L (M = L^T L)
   Eigen::VectorXd g_;
+  /// inverseMass()'s and pointMotion()'s path-local solve (deepest path + 8): scratch, hence one TreeDynamics per thread.
+  mutable std::vector<double> path_x_;
 };
 
 }  // namespace sca::optimized

@@ -80,8 +80,13 @@ core::PairMotion OptimizedPipeline::pairMotion(const ContactPair& c, const Vecto
   // influence only, (12)).
   core::PairMotion m;
   if (dynamics_ == nullptr) {
-    m.d_dot_a = tree_.projectedJacobian(c.link_a, c.world.p_W_a, e, qd, J_a_);
-    m.d_dot_b = tree_.projectedJacobian(c.link_b, c.world.p_W_b, e, qd, J_b_);
+    // With (24), (25) in the same pass over each path.
+    const TreeDynamics::PointMotion a = tree_.pointMotion(c.link_a, c.world.p_W_a, e, qd, J_a_, x_a_);
+    const TreeDynamics::PointMotion b = tree_.pointMotion(c.link_b, c.world.p_W_b, e, qd, J_b_, x_b_);
+    m.d_dot_a = a.d_dot;
+    m.d_dot_b = b.d_dot;
+    m.inv_mass_a = core::movableInverseMass(a.inv_mass);
+    m.inv_mass_b = core::movableInverseMass(b.inv_mass);
   } else {
     dynamics_->pointJacobian(c.link_a, c.p_La_a, J_x_a_);
     dynamics_->pointJacobian(c.link_b, c.p_Lb_b, J_x_b_);
@@ -93,10 +98,10 @@ core::PairMotion OptimizedPipeline::pairMotion(const ContactPair& c, const Vecto
       J_b_[*q] = J_x_b_.col(*q).dot(e);
       m.d_dot_b += J_b_[*q] * qd[*q];
     }
+    // (24), (25) through the tree-sparse factor; the core's immovable-point rule.
+    m.inv_mass_a = core::movableInverseMass(tree_.inverseMass(c.link_a, J_a_, x_a_));
+    m.inv_mass_b = core::movableInverseMass(tree_.inverseMass(c.link_b, J_b_, x_b_));
   }
-  // (24), (25) through the tree-sparse factor; the core's immovable-point rule.
-  m.inv_mass_a = core::movableInverseMass(tree_.inverseMass(c.link_a, J_a_, x_a_));
-  m.inv_mass_b = core::movableInverseMass(tree_.inverseMass(c.link_b, J_b_, x_b_));
   // Coupled variant: |x_b - x_a|^2 over every DoF (both are zero off their paths), from the
   // difference, as PairMotion::inv_mass_rel asks.
   if (core::keepsCoupling(model_.params, m.inv_mass_a, m.inv_mass_b)) m.inv_mass_rel = (x_b_ - x_a_).squaredNorm();
