@@ -87,9 +87,10 @@ TreeDynamics::TreeDynamics(const Model& model, Kernel kernel) : dof_(model.dof()
   L_.assign(row_entries + kRowPad, 0.0);
   g_ = Eigen::VectorXd::Zero(dof_);
   const std::int32_t max_depth = dof_ == 0 ? 0 : *std::max_element(depth_.begin(), depth_.end());
-  path_x_.assign(static_cast<std::size_t>(max_depth) + 8, 0.0);
+  path_x_.assign(static_cast<std::size_t>(max_depth) + 4, 0.0);
   const bool avx2_fma = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
   update_kernel_ = kernel == Kernel::kAuto && avx2_fma ? &updateAvx2Fma : &updateScalar;
+  point_kernel_ = update_kernel_ == &updateAvx2Fma ? &pointKernelAvx2Fma : &pointKernelScalar;
 }
 
 namespace {
@@ -317,20 +318,6 @@ void TreeDynamics::massMatrix(Eigen::Ref<Eigen::MatrixXd> M) const {
     }
 }
 
-double TreeDynamics::projectedJacobian(LinkIndex link, const Eigen::Vector3d& p_W, const Eigen::Vector3d& e_W,
-                                       const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::VectorXd& J) const {
-  // (19), (23): e^T (v_j + w_j x p) = e . v_j + (p x e) . w_j.
-  const Eigen::Vector3d p_x_e = p_W.cross(e_W);
-  double d_dot = 0.0;
-  for (const std::int32_t j : path(link)) {
-    const double* const S_j = S_.data() + 8 * j;
-    const double J_j = e_W.dot(Eigen::Map<const Eigen::Vector3d>(S_j + 4)) + p_x_e.dot(Eigen::Map<const Eigen::Vector3d>(S_j));
-    J[j] = J_j;
-    d_dot += J_j * qd[j];
-  }
-  return d_dot;
-}
-
 void TreeDynamics::pointJacobian(LinkIndex link, const Eigen::Vector3d& p_W, Eigen::Ref<Eigen::Matrix3Xd> J_W) const {
   J_W.setZero();
   for (const std::int32_t j : path(link)) {  // (19): v_j + w_j x p
@@ -339,76 +326,91 @@ void TreeDynamics::pointJacobian(LinkIndex link, const Eigen::Vector3d& p_W, Eig
   }
 }
 
-namespace {
-
-/// Back substitution L^T x = J^T along a support path p (bottom-up), on the path-local copy xs
-/// (xs[s] stands for dof p[s]; readable and writable up to n rounded up to 4, plus 4): row p[s]
-/// of L holds L(p[s], p[s + m]) at m, contiguous, so each step is one contiguous axpy, in blocks
-/// of 4 (reads up to 3 entries past a row's end, which kRowPad allows; writes land in xs's
-/// padding). Same operations in the same order as the plain loop: only FMA (AVX2 build) rounds
-/// differently. @return |x|^2.
-[[gnu::always_inline]] inline double solvePathImpl(const double* L, const std::int32_t* row, const std::int32_t* p,
-                                                   std::int32_t n, double* __restrict xs) {
-  double sum = 0.0;
-  for (std::int32_t s = 0; s < n; ++s) {
-    const double* const __restrict row_i = L + row[p[s]];
-    const double x_i = xs[s] / row_i[0];
-    xs[s] = x_i;
-    sum += x_i * x_i;
-    const v4d x4 = splat(x_i);
-    for (std::int32_t m = 1; s + m < n; m += 4) store4(xs + s + m, load4(xs + s + m) - load4(row_i + m) * x4);
+// The per-point work of the cycle, on the path-local copy xs (path_x_: xs[s] stands for dof
+// p[s], p the support path bottom-up), plain doubles: short paths (about 6 dofs on Justin's
+// closest pairs) leave nothing for wide vectors to win, and no Eigen temporaries or calls.
+//  - kJacobian: J_s = e^T (v_j + w_j x p) = e . v_j + (p x e) . w_j for S_j = [w_j; v_j], into
+//    J[j] and xs[s], and the contact speed sum J_s q_dot_j (19), (23);
+//  - kInverseMass: back substitution L^T x = J^T along the path, descendants first: row p[s] of
+//    L holds L(p[s], p[s + m]) at m (row j of L^T: L_jj and L_ij for the descendants i of j), so
+//    entries off the path stay 0; x into x[j], J M^-1 J^T = |x|^2 (25).
+// Built twice like update() (plain x86-64; AVX2 + FMA, where a * b + c is fused), picked with it.
+[[gnu::always_inline]] inline TreeDynamics::PointMotion TreeDynamics::pointKernelImpl(
+    const TreeDynamics& t, LinkIndex link, const double* p_W, const double* e_W, const double* qd, double* J,
+    double* x, int steps) {
+  const std::int32_t* const p = t.path_.data() + t.link_path_[link];
+  const std::int32_t n = t.link_path_[link + 1] - t.link_path_[link];
+  double* const __restrict xs = t.path_x_.data();
+  PointMotion m;
+  if (steps & kJacobian) {
+    const double e0 = e_W[0], e1 = e_W[1], e2 = e_W[2];
+    const double c0 = p_W[1] * e2 - p_W[2] * e1, c1 = p_W[2] * e0 - p_W[0] * e2, c2 = p_W[0] * e1 - p_W[1] * e0;
+    const double* const S = t.S_.data();
+    double d_dot = 0.0;
+    for (std::int32_t s = 0; s < n; ++s) {
+      const std::int32_t j = p[s];
+      const double* const S_j = S + 8 * j;
+      const double J_j = (e0 * S_j[4] + e1 * S_j[5] + e2 * S_j[6]) + (c0 * S_j[0] + c1 * S_j[1] + c2 * S_j[2]);
+      J[j] = J_j;
+      xs[s] = J_j;
+      d_dot += J_j * qd[j];
+    }
+    m.d_dot = d_dot;
   }
-  return sum;
+  if (steps & kInverseMass) {
+    if (!(steps & kJacobian))
+      for (std::int32_t s = 0; s < n; ++s) xs[s] = J[p[s]];
+    store4(xs + n, splat(0.0));  // the blocks' padding: no stale values grow there
+    const double* const L = t.L_.data();
+    const std::int32_t* const row = t.row_.data();
+    double sum = 0.0;
+    for (std::int32_t s = 0; s < n; ++s) {
+      const double* const __restrict row_i = L + row[p[s]];
+      const double x_i = xs[s] / row_i[0];
+      xs[s] = x_i;
+      x[p[s]] = x_i;
+      sum += x_i * x_i;
+      // xs[s + m] -= L(p[s], p[s + m]) x_i in blocks of 4: reads up to 3 entries past the row's
+      // end (kRowPad allows it), writes into xs's padding.
+      const v4d x4 = splat(x_i);
+      for (std::int32_t m = 1; s + m < n; m += 4) store4(xs + s + m, load4(xs + s + m) - load4(row_i + m) * x4);
+    }
+    m.inv_mass = sum;
+  }
+  return m;
 }
 
-double solvePathScalar(const double* L, const std::int32_t* row, const std::int32_t* p, std::int32_t n, double* xs) {
-  return solvePathImpl(L, row, p, n, xs);
+// No loop vectorization: the paths are short (about 6 dofs on average on Justin's closest pairs)
+// and the vectorizer's alias checks and remainder code cost more than they save; the solve's
+// inner loop is written in explicit 4-wide blocks instead (callgrind, Justin's standard
+// workload, per call: 193 instructions vectorized by GCC, 148 plain, 80 in blocks).
+__attribute__((optimize("no-tree-vectorize"))) TreeDynamics::PointMotion TreeDynamics::pointKernelScalar(const TreeDynamics& t, LinkIndex link, const double* p_W,
+                                                          const double* e_W, const double* qd, double* J, double* x,
+                                                          int steps) {
+  return pointKernelImpl(t, link, p_W, e_W, qd, J, x, steps);
 }
-__attribute__((target("avx2,fma"), optimize("fp-contract=fast"))) double solvePathAvx2Fma(
-    const double* L, const std::int32_t* row, const std::int32_t* p, std::int32_t n, double* xs) {
-  return solvePathImpl(L, row, p, n, xs);
+__attribute__((target("avx2,fma"), optimize("fp-contract=fast", "no-tree-vectorize"))) TreeDynamics::PointMotion
+TreeDynamics::pointKernelAvx2Fma(const TreeDynamics& t, LinkIndex link, const double* p_W, const double* e_W,
+                                 const double* qd, double* J, double* x, int steps) {
+  return pointKernelImpl(t, link, p_W, e_W, qd, J, x, steps);
 }
 
-}  // namespace
-
-double TreeDynamics::solvePath(std::span<const std::int32_t> p, double* xs) const {
-  const auto n = static_cast<std::int32_t>(p.size());
-  return update_kernel_ == &updateAvx2Fma ? solvePathAvx2Fma(L_.data(), row_.data(), p.data(), n, xs)
-                                          : solvePathScalar(L_.data(), row_.data(), p.data(), n, xs);
+double TreeDynamics::projectedJacobian(LinkIndex link, const Eigen::Vector3d& p_W, const Eigen::Vector3d& e_W,
+                                       const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::VectorXd& J) const {
+  return point_kernel_(*this, link, p_W.data(), e_W.data(), qd.data(), J.data(), nullptr, kJacobian).d_dot;
 }
 
 TreeDynamics::PointMotion TreeDynamics::pointMotion(LinkIndex link, const Eigen::Vector3d& p_W,
                                                     const Eigen::Vector3d& e_W,
                                                     const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::VectorXd& J,
                                                     Eigen::VectorXd& x) const {
-  // projectedJacobian's J, written to J and to the path-local copy inverseMass would make.
-  const std::span<const std::int32_t> p = path(link);
-  const Eigen::Vector3d p_x_e = p_W.cross(e_W);
-  double* const xs = path_x_.data();
-  PointMotion m;
-  for (std::size_t s = 0; s < p.size(); ++s) {
-    const std::int32_t j = p[s];
-    const double* const S_j = S_.data() + 8 * j;
-    const double J_j = e_W.dot(Eigen::Map<const Eigen::Vector3d>(S_j + 4)) + p_x_e.dot(Eigen::Map<const Eigen::Vector3d>(S_j));
-    J[j] = J_j;
-    xs[s] = J_j;
-    m.d_dot += J_j * qd[j];
-  }
-  m.inv_mass = solvePath(p, xs);
-  for (std::size_t s = 0; s < p.size(); ++s) x[p[s]] = xs[s];
-  return m;
+  return point_kernel_(*this, link, p_W.data(), e_W.data(), qd.data(), J.data(), x.data(), kJacobian | kInverseMass);
 }
 
 double TreeDynamics::inverseMass(LinkIndex link, const Eigen::VectorXd& J, Eigen::VectorXd& x) const {
-  // Back substitution L^T x = J^T along the path, descendants first: row j of L^T holds L_jj and
-  // L_ij for the descendants i of j, so entries off the path stay 0.     (25)
-  const std::span<const std::int32_t> p = path(link);
-  const auto n = static_cast<std::int32_t>(p.size());
-  double* const xs = path_x_.data();
-  for (std::int32_t s = 0; s < n; ++s) xs[s] = J[p[s]];
-  const double sum = solvePath(p, xs);
-  for (std::int32_t s = 0; s < n; ++s) x[p[s]] = xs[s];
-  return sum;
+  // J is only read: the kernel's J argument is not written without kJacobian.
+  return point_kernel_(*this, link, nullptr, nullptr, nullptr, const_cast<double*>(J.data()), x.data(), kInverseMass)
+      .inv_mass;
 }
 
 }  // namespace sca::optimized

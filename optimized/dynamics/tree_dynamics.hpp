@@ -107,10 +107,19 @@ class TreeDynamics {
   static bool updateAvx2Fma(TreeDynamics& t, std::span<const Eigen::Isometry3d> X_WL);
   /// Entries readable (and, in the row kernels, writable) past a row's end.
   static constexpr std::int32_t kRowPad = 16;
-  /// L^T x = J^T along the path p on its path-local copy xs (path_x_), by the CPU's kernel; |x|^2.
-  double solvePath(std::span<const std::int32_t> p, double* xs) const;
+  /// projectedJacobian's, inverseMass's and pointMotion's work (tree_dynamics.cpp), built twice
+  /// like update(): `steps` is kJacobian, kInverseMass or both.
+  static constexpr int kJacobian = 1, kInverseMass = 2;
+  static PointMotion pointKernelImpl(const TreeDynamics& t, LinkIndex link, const double* p_W, const double* e_W,
+                                     const double* qd, double* J, double* x, int steps);
+  static PointMotion pointKernelScalar(const TreeDynamics& t, LinkIndex link, const double* p_W, const double* e_W,
+                                       const double* qd, double* J, double* x, int steps);
+  static PointMotion pointKernelAvx2Fma(const TreeDynamics& t, LinkIndex link, const double* p_W, const double* e_W,
+                                        const double* qd, double* J, double* x, int steps);
 
   bool (*update_kernel_)(TreeDynamics&, std::span<const Eigen::Isometry3d>) = nullptr;
+  PointMotion (*point_kernel_)(const TreeDynamics&, LinkIndex, const double*, const double*, const double*, double*,
+                               double*, int) = nullptr;
 
   std::int32_t dof_ = 0;
   Eigen::Vector3d gravity_W_;
@@ -132,7 +141,7 @@ class TreeDynamics {
   std::vector<double> H_;  ///< rows of M along the support paths
   std::vector<double> L_;  ///< the same rows of L (M = L^T L)
   Eigen::VectorXd g_;
-  /// inverseMass()'s and pointMotion()'s path-local solve (deepest path + 8): scratch, hence one TreeDynamics per thread.
+  /// The point kernel's path-local copy (deepest path + 4, for the 4-wide blocks): scratch, hence one TreeDynamics per thread.
   mutable std::vector<double> path_x_;
 };
 
