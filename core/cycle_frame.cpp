@@ -97,8 +97,10 @@ CycleMode CycleFrame::engageBrakes(StopReason reason, CycleOutput& out) {
   return out.mode;
 }
 
-CycleMode CycleFrame::finishCycle(const CycleInput& in, const Eigen::MatrixXd& M, const Eigen::VectorXd& tau_coll,
-                                  const Eigen::VectorXd& g, StopReason stop, bool any_max_force, CycleOutput& out) {
+CycleMode CycleFrame::finishCycle(const CycleInput& in,
+                                  const Eigen::Ref<const Eigen::VectorXd, 0, Eigen::InnerStride<>>& M_diagonal,
+                                  const Eigen::VectorXd& tau_coll, const Eigen::VectorXd& g, StopReason stop,
+                                  bool any_max_force, CycleOutput& out) {
   if (!tau_coll.allFinite()) return engageBrakes(StopReason::kNumericalFailure, out);
   out.tau_coll = tau_coll;
   if (stop != StopReason::kNone) return engageBrakes(stop, out);
@@ -115,7 +117,7 @@ CycleMode CycleFrame::finishCycle(const CycleInput& in, const Eigen::MatrixXd& M
   const double K_pc = params_.admittance.stiffness;
   for (Eigen::Index k = 0; k < n_pc; ++k) {
     const std::int32_t i = position_dofs_[k];
-    const double m = M(i, i);  // M_pc: diagonal of M
+    const double m = M_diagonal[i];  // M_pc: diagonal of M
     const double D_pc = 2.0 * params_.admittance.damping_ratio * std::sqrt(K_pc * m);
     // Backward (implicit) Euler on m e'' + D e' + K e = tau_pc, e = q_d - q_r: unconditionally
     // stable for any K/m at the cycle period (small neck inertias, stiff gains), slightly

@@ -38,8 +38,11 @@ class CycleFrame {
   CycleMode engageBrakes(StopReason reason, CycleOutput& out);
   /// After (29): checks tau_coll, honours a per-pair stop and the latch, integrates the
   /// admittance (31) with M_pc = diag(M) by backward Euler, writes tau_cmd (32) and the mode.
-  CycleMode finishCycle(const CycleInput& in, const Eigen::MatrixXd& M, const Eigen::VectorXd& tau_coll,
-                        const Eigen::VectorXd& g, StopReason stop, bool any_max_force, CycleOutput& out);
+  /// M_diagonal: the diagonal of M (18), all the admittance reads (M.diagonal() binds without a
+  /// copy).
+  CycleMode finishCycle(const CycleInput& in, const Eigen::Ref<const Eigen::VectorXd, 0, Eigen::InnerStride<>>& M_diagonal,
+                        const Eigen::VectorXd& tau_coll, const Eigen::VectorXd& g, StopReason stop, bool any_max_force,
+                        CycleOutput& out);
   /// Releases the brakes and the admittance state.
   void reset();
 

@@ -21,12 +21,20 @@ OptimizedPipeline::OptimizedPipeline(const Model& model, const PipelineOptions& 
   const Eigen::Index n = model_.dof();
   X_WL_.assign(model_.kinematics.links.size(), Eigen::Isometry3d::Identity());
   all_pairs_.assign(model_.checked_pairs.size(), PairDistance{});
-  M_ = Eigen::MatrixXd::Zero(n, n);
-  g_ = Eigen::VectorXd::Zero(n);
+  if (dynamics_ != nullptr) M_ = Eigen::MatrixXd::Zero(n, n);  // the own dynamics keeps only M's diagonal
+  M_diagonal_ = g_ = Eigen::VectorXd::Zero(n);
   J_x_a_ = J_x_b_ = Eigen::Matrix3Xd::Zero(3, n);
   J_a_ = J_b_ = x_a_ = x_b_ = tau_coll_ = Eigen::VectorXd::Zero(n);
   stamp_.assign(static_cast<std::size_t>(n), 0);
-  if (two_core && dynamics_ == nullptr) worker_ = std::make_unique<DynamicsWorker>([this] { ownDynamics(); });
+  if (two_core && dynamics_ == nullptr) {
+    X_WL_worker_ = X_WL_;
+    // The worker computes the link poses again from q, on its own core: cheaper than bringing
+    // the caller's (about 7.7 KB on Justin) over from the other core's cache.
+    worker_ = std::make_unique<DynamicsWorker>([this] {
+      computeLinkPoses(model_, *worker_q_, X_WL_worker_);  // (2)
+      ownDynamics(X_WL_worker_);
+    });
+  }
 }
 
 OptimizedPipeline::~OptimizedPipeline() = default;
@@ -35,19 +43,22 @@ CycleOutput OptimizedPipeline::makeOutput() const { return frame_.makeOutput(); 
 
 void OptimizedPipeline::reset() { frame_.reset(); }
 
-void OptimizedPipeline::ownDynamics() {
-  dynamics_ok_ = tree_.update(X_WL_);  // CRBA (18) + L^T L + g (10) in one pass
+void OptimizedPipeline::ownDynamics(std::span<const Eigen::Isometry3d> X_WL) {
+  dynamics_ok_ = tree_.update(X_WL);  // CRBA (18) + L^T L + g (10) in one pass
   g_ = tree_.gravity();
-  for (Eigen::Index i = 0; i < g_.size(); ++i) M_(i, i) = tree_.massDiagonal(static_cast<std::int32_t>(i));
+  for (Eigen::Index i = 0; i < g_.size(); ++i) M_diagonal_[i] = tree_.massDiagonal(static_cast<std::int32_t>(i));
 }
 
 CycleMode OptimizedPipeline::step(const CycleInput& in, CycleOutput& out) {
   if (!frame_.beginCycle(in, out)) return out.mode;  // sizes, then finiteness
   // Step 1 (the core's forward kinematics, once per cycle); then the two halves, which need only
   // the link poses: on two cores the dynamics (step 7) runs on the worker meanwhile.
+  if (worker_) {
+    worker_q_ = &in.q;  // read by the worker until wait() below
+    worker_->start();
+  }
   computeLinkPoses(model_, in.q, X_WL_);  // (2)
-  if (worker_) worker_->start();
-  else if (dynamics_ == nullptr) ownDynamics();
+  if (!worker_ && dynamics_ == nullptr) ownDynamics(X_WL_);
   // Steps 2-5: the "closest n_p" query (exact culling where the backend can); the selection's
   // order from the culling when the backend has it (no scan over every pair), else the core's.
   distance_->computeClosestDistances(X_WL_, n_p_, all_pairs_);  // (3)-(5)
@@ -63,6 +74,7 @@ CycleMode OptimizedPipeline::step(const CycleInput& in, CycleOutput& out) {
     dynamics_ok = dynamics_ok_;
   } else {
     dynamics_ok = core::computeMassAndGravity(*dynamics_, in.q, X_WL_, M_, g_, frame_) && tree_.factorize(M_);
+    M_diagonal_ = M_.diagonal();
   }
   if (!dynamics_ok) return frame_.engageBrakes(StopReason::kNumericalFailure, out);
   // Steps 6, 8, 9, 12: the core's per-pair rules with this pipeline's support-path motion and torques.
@@ -71,7 +83,7 @@ CycleMode OptimizedPipeline::step(const CycleInput& in, CycleOutput& out) {
       model_, out, [&](const ContactPair& c) { return pairMotion(c, in.qd); },
       [&](const ContactPair& c, double s) { addPairTorque(c, s); });
   // Steps 10, 11 and the brake latch: admittance (31), tau_cmd (32).
-  return frame_.finishCycle(in, M_, tau_coll_, g_, outcomes.stop, outcomes.any_max_force, out);
+  return frame_.finishCycle(in, M_diagonal_, tau_coll_, g_, outcomes.stop, outcomes.any_max_force, out);
 }
 
 core::PairMotion OptimizedPipeline::pairMotion(const ContactPair& c, const VectorView& qd) {

@@ -21,6 +21,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include <Eigen/Core>
@@ -56,9 +57,10 @@ class OptimizedPipeline final : public Pipeline {
   core::PairMotion pairMotion(const ContactPair& c, const VectorView& qd);
   /// (29) for one pair over the union of both paths; then J_a_, J_b_, x_a_, x_b_ back to zero.
   void addPairTorque(const ContactPair& c, double s);
-  /// Step 7 with the own dynamics from X_WL_: tree_ (M's rows, L, g), g_, M_'s diagonal and
-  /// dynamics_ok_; nothing else (it runs on the worker in the 2-core variant).
-  void ownDynamics();
+  /// Step 7 with the own dynamics from the link poses X_WL: tree_ (M's rows, L, g), g_,
+  /// M_diagonal_ and dynamics_ok_; nothing else (it runs on the worker in the 2-core variant,
+  /// from the worker's own X_WL_worker_).
+  void ownDynamics(std::span<const Eigen::Isometry3d> X_WL);
   /// Support path of a link: its dofs from the nearest movable joint up to the root.
   const std::int32_t* pathBegin(LinkIndex link) const { return tree_.path(link).data(); }
   const std::int32_t* pathEnd(LinkIndex link) const { return tree_.path(link).data() + tree_.path(link).size(); }
@@ -73,7 +75,8 @@ class OptimizedPipeline final : public Pipeline {
   // Workspace, sized once.
   std::vector<Eigen::Isometry3d> X_WL_;
   std::vector<PairDistance> all_pairs_;
-  Eigen::MatrixXd M_;  ///< with the own dynamics only its diagonal is written (all CycleFrame reads)
+  Eigen::MatrixXd M_;  ///< another dynamics backend's M (18); empty with the own dynamics
+  Eigen::VectorXd M_diagonal_;  ///< diag(M), all CycleFrame reads (the admittance (31))
   Eigen::VectorXd g_;
   Eigen::Matrix3Xd J_x_a_, J_x_b_;
   Eigen::VectorXd J_a_, J_b_;  ///< e^T J_x on the support paths, zero elsewhere between pairs
@@ -82,6 +85,10 @@ class OptimizedPipeline final : public Pipeline {
   std::vector<std::uint32_t> stamp_;  ///< per dof: pair counter, for the union of two paths
   std::uint32_t stamp_now_ = 0;
   bool dynamics_ok_ = true;
+  /// 2-core: the worker's own link poses (computed there from q: no transfer of X_WL_ between
+  /// the cores) and the cycle's q, set before start() and read until wait().
+  std::vector<Eigen::Isometry3d> X_WL_worker_;
+  const VectorView* worker_q_ = nullptr;
 
   core::CycleFrame frame_;  ///< validation, brakes, admittance (31), tau_cmd (32): shared by every pipeline
   /// The second core; null on one core. Declared last: joined before anything it touches goes.

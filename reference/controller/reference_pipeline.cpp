@@ -45,7 +45,7 @@ CycleMode ReferencePipeline::step(const CycleInput& in, CycleOutput& out) {
         if (s != 0.0) tau_coll_.noalias() += s * (J_b_ - J_a_);
       });
   // Steps 10, 11 and the brake latch: admittance (31), tau_cmd (32).
-  return frame_.finishCycle(in, M_, tau_coll_, g_, outcomes.stop, outcomes.any_max_force, out);
+  return frame_.finishCycle(in, M_.diagonal(), tau_coll_, g_, outcomes.stop, outcomes.any_max_force, out);
 }
 
 bool ReferencePipeline::computeDynamics(const VectorView& q) {
