@@ -13,6 +13,9 @@
 //                 [--latency_flush_bytes=B] [--latency_out=FILE.json] [--latency_filter=NAME[,NAME...]]
 //                 [--latency_cpu=K]   (pin the cycle thread to CPU K)
 //                 [--latency_passes=P]  (0: no minimum-of-passes run)
+//                 [--latency_workload=standard]  (instead of the trajectory: the Cycle benchmark's
+//                 loop, the standard workload's configurations in turn with seeded q_dot and
+//                 reset() before each step; for callgrind: a fixed number of cycles)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -24,6 +27,7 @@
 #include <limits>
 #include <memory>
 #include <pthread.h>
+#include <random>
 #include <sched.h>
 #include <string>
 #include <vector>
@@ -61,13 +65,26 @@ double percentile(std::vector<double>& sorted, double p) {
 /// `cycles` consecutive cycles from t = 0, `passes` times (the pipeline reset before each pass);
 /// a cycle's time is its minimum over the passes; brakes and max-force cycles are counted in the
 /// first pass.
-Run measure(const sca::Model& model, const std::string& implementation, std::size_t cycles, bool flush,
-            std::size_t passes, std::vector<unsigned char>& flush_buffer) {
+/// The input of cycle k: along the trajectory, or (standard) the workload's configurations in turn
+/// with cycle_bench's seeded velocities.
+struct Inputs {
+  const sca::bench::EntanglingTrajectory* trajectory = nullptr;
+  const std::vector<Eigen::VectorXd>* configurations = nullptr;  // standard workload
+  std::vector<Eigen::VectorXd> velocities;
+  double period = 0.0;
+  void sample(std::size_t k, Eigen::VectorXd& q, Eigen::VectorXd& qd) const {
+    if (configurations == nullptr) return trajectory->sample(static_cast<double>(k) * period, q, qd);
+    q = (*configurations)[k % configurations->size()];
+    qd = velocities[k % velocities.size()];
+  }
+};
+
+Run measure(const sca::Model& model, const std::string& implementation, const Inputs& inputs, std::size_t cycles,
+            bool flush, std::size_t passes, std::vector<unsigned char>& flush_buffer) {
   sca::PipelineOptions options;
   options.implementation = implementation;
   const auto pipeline = sca::makePipeline(model, options);
   sca::CycleOutput out = pipeline->makeOutput();
-  const sca::bench::EntanglingTrajectory trajectory(model);
   Eigen::VectorXd q = Eigen::VectorXd::Zero(model.dof()), qd = q;  // the input's views read these
   const sca::CycleInput in{q, qd};
   std::vector<double> ns(cycles, std::numeric_limits<double>::infinity());
@@ -76,17 +93,18 @@ Run measure(const sca::Model& model, const std::string& implementation, std::siz
   run.flushed = flush;
   run.passes = passes;
   run.cycles = cycles;
-  const double period = model.params.cycle_period;
   // Warm-up: one trajectory second, untimed.
   for (std::size_t k = 0; k < 1000; ++k) {
-    trajectory.sample(static_cast<double>(k) * period, q, qd);
+    inputs.sample(k, q, qd);
+    if (inputs.configurations != nullptr) pipeline->reset();
     pipeline->step(in, out);
   }
   unsigned char sink = 0;
   for (std::size_t pass = 0; pass < passes; ++pass) {
     pipeline->reset();
     for (std::size_t k = 0; k < cycles; ++k) {
-      trajectory.sample(static_cast<double>(k) * period, q, qd);
+      inputs.sample(k, q, qd);
+      if (inputs.configurations != nullptr) pipeline->reset();
       if (flush) {
         for (std::size_t b = 0; b < flush_buffer.size(); b += 64) flush_buffer[b] = static_cast<unsigned char>(k + b);
         sink ^= flush_buffer[k % flush_buffer.size()];
@@ -123,7 +141,7 @@ Run measure(const sca::Model& model, const std::string& implementation, std::siz
 
 int main(int argc, char** argv) {
   std::size_t cycles = 100'000, flush_cycles = 10'000, flush_bytes = 64u << 20, passes = 7;
-  std::string out_path, filter;
+  std::string out_path, filter, workload = "trajectory";
   int cpu = -1;
   int kept = 1;
   for (int i = 1; i < argc; ++i) {
@@ -139,6 +157,7 @@ int main(int argc, char** argv) {
     else if (const char* v = value("--latency_filter=")) filter = v;
     else if (const char* v = value("--latency_cpu=")) cpu = std::atoi(v);
     else if (const char* v = value("--latency_passes=")) passes = std::strtoul(v, nullptr, 10);
+    else if (const char* v = value("--latency_workload=")) workload = v;
     else argv[kept++] = argv[i];
   }
   argc = kept;
@@ -155,6 +174,21 @@ int main(int argc, char** argv) {
   }
   // The standard workload: the first model of the list (the Justin-like model unless --sca_model).
   const sca::bench::BenchContext& ctx = sca::bench::initialize(&argc, argv).front();
+  if (workload != "trajectory" && workload != "standard") {
+    std::cerr << argv[0] << ": --latency_workload is trajectory or standard, not '" << workload << "'\n";
+    return 2;
+  }
+  const sca::bench::EntanglingTrajectory trajectory(ctx.model);
+  Inputs inputs;
+  inputs.trajectory = &trajectory;
+  inputs.period = ctx.model.params.cycle_period;
+  if (workload == "standard") {
+    inputs.configurations = &ctx.configurations;
+    std::mt19937 rng(250);  // cycle_bench's velocities
+    std::normal_distribution<double> speed(0.0, 0.3);
+    for (std::size_t c = 0; c < ctx.configurations.size(); ++c)
+      inputs.velocities.push_back(Eigen::VectorXd::NullaryExpr(ctx.model.dof(), [&] { return speed(rng); }));
+  }
   std::vector<unsigned char> flush_buffer(std::max<std::size_t>(flush_bytes, 64));
   // One trajectory period in cycles, for the minimum-of-passes run.
   const auto period_cycles = static_cast<std::size_t>(
@@ -168,7 +202,7 @@ int main(int argc, char** argv) {
     if (series.cycles == 0 || series.passes == 0) continue;
     for (const auto& p : sca::pipelineImplementations()) {
       if (!filter.empty() && ("," + filter + ",").find("," + p.name + ",") == std::string::npos) continue;
-      runs.push_back(measure(ctx.model, p.name, series.cycles, series.flush, series.passes, flush_buffer));
+      runs.push_back(measure(ctx.model, p.name, inputs, series.cycles, series.flush, series.passes, flush_buffer));
       const Run& r = runs.back();
       const std::string condition = r.passes > 1 ? "min of " + std::to_string(r.passes) : r.flushed ? "flushed" : "warm";
       std::printf("%-18s %-9s %7zu cycles  p50 %8.0f ns  p99 %8.0f ns  p99.9 %8.0f ns  max %9.0f ns  (brakes %zu)\n",
@@ -178,7 +212,8 @@ int main(int argc, char** argv) {
   }
   if (!out_path.empty()) {
     std::ofstream f(out_path);
-    f << "{\n  \"model\": \"" << ctx.model.name << "\", \"model_path\": \"" << ctx.model_path << "\",\n"
+    f << "{\n  \"model\": \"" << ctx.model.name << "\", \"model_path\": \"" << ctx.model_path << "\", \"workload\": \""
+      << workload << "\",\n"
       << "  \"checked_pairs\": " << ctx.model.checked_pairs.size() << ", \"dof\": " << ctx.model.dof()
       << ", \"cycle_period_s\": " << ctx.model.params.cycle_period << ", \"flush_bytes\": " << flush_buffer.size()
       << ",\n  \"histogram\": {\"low_ns\": " << kBinLow << ", \"high_ns\": " << kBinHigh << ", \"bins\": " << kBins

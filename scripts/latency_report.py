@@ -17,8 +17,13 @@ def main():
     ref = {condition(r): r for r in runs if r["implementation"] == "reference"}
     us = lambda ns: f"{ns / 1000.0:.2f}"
     lines = [f"# Cycle latency: {data['model']} ({data['checked_pairs']} checked pairs, {data['dof']} DoF)", ""]
-    lines.append(f"Consecutive cycles along the workload's entangling motion at {data['cycle_period_s'] * 1000:g} ms "
-                 "(bench/support/trajectory.hpp), each cycle timed on its own (steady_clock). \"flushed\": a write "
+    if data.get("workload", "trajectory") == "standard":
+        what = ("The standard workload's configurations in turn (the Cycle benchmark's loop: seeded q_dot, reset() "
+                "before each step)")
+    else:
+        what = (f"Consecutive cycles along the workload's entangling motion at {data['cycle_period_s'] * 1000:g} ms "
+                "(bench/support/trajectory.hpp)")
+    lines.append(what + ", each cycle timed on its own (steady_clock). \"flushed\": a write "
                  f"over {data['flush_bytes'] >> 20} MiB before every cycle (caches cold). \"minimum of P passes\": "
                  "one trajectory period run P times (the pipeline reset before each), each cycle's time the least "
                  "of its P: the code's own cost, without the delays an interrupt or a neighbour on this shared "
