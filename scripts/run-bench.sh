@@ -8,7 +8,8 @@
 #   env: REPS=10, MIN_TIME=0.2, FILTER=regex (benchmarks); LONG=1 runs the equivalence tests'
 #        long variants (SCA_LONG_TESTS=1: 100,000 configurations per model, tens of minutes);
 #        TABLES=0 skips the accuracy tables.
-# Then the latency distribution (latency_bench: results/latency.{json,md,png}; env LATENCY_CYCLES,
+# Then the latency distribution (latency_bench: results/latency.{json,md,png} along the trajectory,
+# results/latency_standard.{json,md,png} on the standard workload; env LATENCY_CYCLES,
 # LATENCY_FLUSH_CYCLES) and the growth with the number of pairs (growth_bench:
 # results/growth.{json,md,png}; env GROWTH_REPS=5). latency_bench pins its cycle thread to CPU
 # BENCH_CPU (default 0); the 2-core pipeline pins its worker to another allowed CPU (no taskset:
@@ -36,13 +37,18 @@ done
 
 py=$(command -v /usr/bin/python3 || command -v python3)  # Debian's python3-matplotlib
 if [ -x "$build/bin/latency_bench" ]; then
-  cmd="$build/bin/latency_bench --latency_cpu=${BENCH_CPU:-0} --latency_cycles=${LATENCY_CYCLES:-100000} --latency_flush_cycles=${LATENCY_FLUSH_CYCLES:-10000} --latency_out=results/latency.json"
-  echo "== $cmd"
-  $cmd
-  "$py" scripts/latency_report.py results/latency.json --md results/latency.md --png results/latency.png --command "$cmd"
-  echo
-  cat results/latency.md
-  echo
+  # latency.*: along the trajectory; latency_standard.*: the standard workload's configurations
+  # in turn (the Cycle benchmark's loop), which the issue's goals are stated on.
+  for workload in trajectory standard; do
+    out=results/latency$([ "$workload" = standard ] && echo _standard)
+    cmd="$build/bin/latency_bench --latency_cpu=${BENCH_CPU:-0} --latency_workload=$workload --latency_cycles=${LATENCY_CYCLES:-100000} --latency_flush_cycles=${LATENCY_FLUSH_CYCLES:-10000} --latency_out=$out.json"
+    echo "== $cmd"
+    $cmd
+    "$py" scripts/latency_report.py "$out.json" --md "$out.md" --png "$out.png" --command "$cmd"
+    echo
+    cat "$out.md"
+    echo
+  done
 fi
 if [ -x "$build/bin/growth_bench" ]; then
   cmd="$build/bin/growth_bench --benchmark_repetitions=${GROWTH_REPS:-5} --benchmark_min_time=$min_time --benchmark_report_aggregates_only=true --benchmark_out=results/growth.json --benchmark_out_format=json"
