@@ -40,7 +40,7 @@ if [ -x "$build/bin/latency_bench" ]; then
   # latency.*: along the trajectory; latency_standard.*: the standard workload's configurations
   # in turn (the Cycle benchmark's loop), which the goals are stated on.
   for workload in trajectory standard; do
-    out=results/latency$([ "$workload" = standard ] && echo _standard)
+    if [ "$workload" = standard ]; then out=results/latency_standard; else out=results/latency; fi
     cmd="$build/bin/latency_bench --latency_cpu=${BENCH_CPU:-0} --latency_workload=$workload --latency_cycles=${LATENCY_CYCLES:-100000} --latency_flush_cycles=${LATENCY_FLUSH_CYCLES:-10000} --latency_out=$out.json"
     echo "== $cmd"
     $cmd
