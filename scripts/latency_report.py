@@ -25,8 +25,8 @@ def main():
                 "(bench/support/trajectory.hpp)")
     lines.append(what + ", each cycle timed on its own (steady_clock). \"flushed\": a write "
                  f"over {data['flush_bytes'] >> 20} MiB before every cycle (caches cold). \"minimum of P passes\": "
-                 "one trajectory period run P times (the pipeline reset before each), each cycle's time the least "
-                 "of its P: the code's own cost, without the delays an interrupt or a neighbour on this shared "
+                 "the same cycles (one trajectory period of 5,000) run P times, the pipeline reset before each pass, each "
+                 "cycle's time the least of its P: the code's own cost, without the delays an interrupt or a neighbour on this shared "
                  "machine adds to a cycle in one pass.")
     lines.append("")
     lines.append("| implementation | condition | cycles | p50 µs | p99 µs | p99.9 µs | max µs | mean µs | p50 ratio to reference | cycles with brakes |")

@@ -6,6 +6,7 @@ import argparse
 import json
 import os
 import platform
+import subprocess
 
 
 def cpu_model():
@@ -26,7 +27,17 @@ def parse_args():
     ap.add_argument("--md", required=True)
     ap.add_argument("--png", required=True)
     ap.add_argument("--command", default="")
+    ap.add_argument("--flags", default="", help="the build's CMAKE_CXX_FLAGS_RELEASE, for the machine line")
     return ap.parse_args()
+
+
+def compiler():
+    """The first line of `c++ --version` (the compiler CMake picks by default), or "unknown"."""
+    try:
+        out = subprocess.run(["c++", "--version"], capture_output=True, text=True, check=False).stdout
+        return out.splitlines()[0].strip() if out else "unknown"
+    except OSError:
+        return "unknown"
 
 
 def load_json(path):
@@ -36,7 +47,9 @@ def load_json(path):
 
 def write_markdown(args, lines):
     """Writes lines to args.md, then the machine the run ended on and the command that made it."""
-    lines = lines + [f"Machine: {cpu_model()}, {platform.system()} {platform.release()}, load average "
+    flags = f", flags {args.flags}" if getattr(args, "flags", "") else ""
+    lines = lines + [f"Machine: {cpu_model()}, {os.cpu_count()} cores, {platform.system()} {platform.release()}; "
+                     f"compiler {compiler()}{flags}; load average "
                      f"{', '.join(f'{x:.2f}' for x in os.getloadavg())} at the end of the run."]
     if args.command:
         lines += ["", f"Command: `{args.command}`"]

@@ -44,7 +44,7 @@ if [ -x "$build/bin/latency_bench" ]; then
     cmd="$build/bin/latency_bench --latency_cpu=${BENCH_CPU:-0} --latency_workload=$workload --latency_cycles=${LATENCY_CYCLES:-100000} --latency_flush_cycles=${LATENCY_FLUSH_CYCLES:-10000} --latency_out=$out.json"
     echo "== $cmd"
     $cmd
-    "$py" scripts/latency_report.py "$out.json" --md "$out.md" --png "$out.png" --command "$cmd"
+    "$py" scripts/latency_report.py "$out.json" --md "$out.md" --png "$out.png" --command "$cmd" --flags "$flags"
     echo
     cat "$out.md"
     echo
@@ -54,7 +54,7 @@ if [ -x "$build/bin/growth_bench" ]; then
   cmd="$build/bin/growth_bench --benchmark_repetitions=${GROWTH_REPS:-5} --benchmark_min_time=$min_time --benchmark_report_aggregates_only=true --benchmark_out=results/growth.json --benchmark_out_format=json"
   echo "== $cmd"
   $cmd > /dev/null
-  "$py" scripts/growth_report.py results/growth.json --md results/growth.md --png results/growth.png --command "$cmd"
+  "$py" scripts/growth_report.py results/growth.json --md results/growth.md --png results/growth.png --command "$cmd" --flags "$flags"
   echo
   cat results/growth.md
   echo
