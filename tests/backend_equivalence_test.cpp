@@ -71,11 +71,20 @@ using Eigen::Vector3d;
 //             |  stop)                             |
 //  fcl-indep  | 0.3: 1.08e-1 (Baxter) / 5e-2:      | 3.0: 1.68 (Justin: overlap without an FCL
 //             |  2.28e-2 (two_arms)                |  contact, pose-independent bound) / 3.7e-7
+// The first long run of the plain backends (100,000 configurations, a67715e) found fcl-indep
+// in that same branch where the cores are apart but the swept volumes overlap (reference
+// d < 0): Justin's wrist and flange capsules over the floor, reference d -0.05 to -0.08 m,
+// fcl-indep -1.3 to -1.9 m (146 pairs in 100,000 configurations; the safe direction). FCL sees
+// the volumes, not the cores, so for fcl-indep the penetrating bound applies wherever the
+// reference volumes overlap (Tolerance::by_volume_overlap).
 constexpr double kOverestimate = 1e-9;
 struct Tolerance {
   double separated_m;    // reference - candidate when the reference reports separated cores
   double penetrating_m;  // reference - candidate when the reference reports intersecting cores
   double overestimate_m = kOverestimate;  // candidate - reference, either class
+  /// The penetrating bound wherever the reference volumes overlap (d < 0), cores apart or not:
+  /// for a backend that sees the swept volumes rather than the cores (plain FCL, see above).
+  bool by_volume_overlap = false;
 };
 const std::map<std::string, Tolerance> kTolerance = {
     {"fcl-libccd-certified", {1e-6, 1e-1}},
@@ -86,7 +95,7 @@ const std::map<std::string, Tolerance> kTolerance = {
     // joined models.txt: 0.111 m measured there (config 51, head sphere vs lower_arm_right
     // capsule: 0.5098 m against the reference's and every certified backend's 0.3990 m).
     {"fcl-libccd", {0.3, 1e-3, 0.25}},
-    {"fcl-indep", {0.3, 3.0, 5e-2}},
+    {"fcl-indep", {0.3, 3.0, 5e-2, true}},
 };
 const std::vector<std::string> kBackends = {"fcl-libccd-certified", "fcl-indep-certified", "ccd-mpr", "ccd-gjk",
                                             "fcl-libccd", "fcl-indep"};
@@ -173,6 +182,13 @@ std::vector<Eigen::VectorXd> configurations(const Model& model, std::size_t coun
   return q;
 }
 
+/// The under-estimate bound for a pair whose reference result is r: the penetrating one for
+/// intersecting cores, and (by_volume_overlap) wherever the volumes overlap.
+double bound(const Tolerance& tol, const PairDistance& r) {
+  const bool overlap = r.status == DistanceStatus::kPenetrating || (tol.by_volume_overlap && r.distance < 0.0);
+  return overlap ? tol.penetrating_m : tol.separated_m;
+}
+
 /// Compares every backend of kBackends with "reference" on `qs`; records into allStats().
 void compareAll(const std::string& label, const Model& model, const std::vector<Eigen::VectorXd>& qs) {
   auto reference = makeDistanceBackend("reference", model);
@@ -201,7 +217,7 @@ void compareAll(const std::string& label, const Model& model, const std::vector<
       for (std::size_t k = 0; k < n; ++k) {
         const bool penetrating = ref[k].status == DistanceStatus::kPenetrating;
         ClassStats& cs = penetrating ? s.pen : s.sep;
-        const double t = penetrating ? tol.penetrating_m : tol.separated_m;
+        const double t = bound(tol, ref[k]);
         const double dd = got[k].distance - ref[k].distance;
         ++cs.pairs;
         const bool finite = std::isfinite(got[k].distance) && got[k].p_W_a.allFinite() && got[k].p_W_b.allFinite() &&
@@ -229,7 +245,7 @@ void compareAll(const std::string& label, const Model& model, const std::vector<
       for (std::size_t i = 0; i < mg; ++i) got_set.insert(got_sel[i].pair);
       for (const PairIndex p : got_set) {
         if (ref_set.count(p)) continue;
-        const double t = ref[p].status == DistanceStatus::kPenetrating ? tol.penetrating_m : tol.separated_m;
+        const double t = bound(tol, ref[p]);
         if (ref[p].distance <= cut + t + tol.overestimate_m) { ++s.near_tie_swaps; continue; }
         ++s.selection_mismatch;
         if (failed++ < 10)
@@ -238,7 +254,7 @@ void compareAll(const std::string& label, const Model& model, const std::vector<
       }
       for (const PairIndex p : ref_set) {
         if (got_set.count(p)) continue;
-        const double t = ref[p].status == DistanceStatus::kPenetrating ? tol.penetrating_m : tol.separated_m;
+        const double t = bound(tol, ref[p]);
         if (ref[p].distance >= cut - t - tol.overestimate_m) continue;  // counted once above
         ++s.selection_mismatch;
         if (failed++ < 10)
@@ -297,9 +313,14 @@ class TableWriter : public ::testing::Environment {
                         cls, c.pairs, c.max_abs, c.over, c.max_over, c.max_under,
                         k == 0 ? t.separated_m : t.penetrating_m, k == 0 ? "," : "}");
           js += buf;
-          std::snprintf(buf, sizeof buf, "| %s | %s | %s | %zu | %zu | %.2e | %zu | %.2e | %.2e | %.0e | %zu | %zu |\n",
+          char tol_cell[64];  // by_volume_overlap: separated cores whose volumes overlap take the penetrating bound
+          if (k == 0 && t.by_volume_overlap)
+            std::snprintf(tol_cell, sizeof tol_cell, "%.0e (d < 0: %.0e)", t.separated_m, t.penetrating_m);
+          else
+            std::snprintf(tol_cell, sizeof tol_cell, "%.0e", k == 0 ? t.separated_m : t.penetrating_m);
+          std::snprintf(buf, sizeof buf, "| %s | %s | %s | %zu | %zu | %.2e | %zu | %.2e | %.2e | %s | %zu | %zu |\n",
                         model.c_str(), name.c_str(), cls, s.configurations, c.pairs, c.max_abs, c.over, c.max_over,
-                        c.max_under, k == 0 ? t.separated_m : t.penetrating_m, s.selection_mismatch, s.near_tie_swaps);
+                        c.max_under, tol_cell, s.selection_mismatch, s.near_tie_swaps);
           md += buf;
         }
       }
