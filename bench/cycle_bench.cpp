@@ -16,7 +16,6 @@
 // from latching the next ones (reset is a few stores; the brake path computes the full cycle).
 #include <algorithm>
 #include <memory>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -36,11 +35,7 @@ void cycle(benchmark::State& state, const sca::bench::BenchContext& ctx, const s
     state.SkipWithError(e.what());
     return;
   }
-  std::vector<Eigen::VectorXd> velocities;
-  std::mt19937 rng(250);
-  std::normal_distribution<double> speed(0.0, 0.3);
-  for (std::size_t c = 0; c < ctx.configurations.size(); ++c)
-    velocities.push_back(Eigen::VectorXd::NullaryExpr(model.dof(), [&] { return speed(rng); }));
+  const std::vector<Eigen::VectorXd> velocities = sca::bench::workloadVelocities(ctx);
   sca::CycleOutput out = pipeline->makeOutput();
   std::size_t k = 0;
   for (auto _ : state) {

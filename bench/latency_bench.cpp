@@ -27,7 +27,6 @@
 #include <limits>
 #include <memory>
 #include <pthread.h>
-#include <random>
 #include <sched.h>
 #include <string>
 #include <vector>
@@ -62,9 +61,6 @@ double percentile(std::vector<double>& sorted, double p) {
   return sorted[std::min(k, sorted.size() - 1)];
 }
 
-/// `cycles` consecutive cycles from t = 0, `passes` times (the pipeline reset before each pass);
-/// a cycle's time is its minimum over the passes; brakes and max-force cycles are counted in the
-/// first pass.
 /// The input of cycle k: along the trajectory, or (standard) the workload's configurations in turn
 /// with cycle_bench's seeded velocities.
 struct Inputs {
@@ -79,6 +75,9 @@ struct Inputs {
   }
 };
 
+/// `cycles` consecutive cycles from k = 0, `passes` times (the pipeline reset before each pass);
+/// a cycle's time is its minimum over the passes; brakes and max-force cycles are counted in the
+/// first pass.
 Run measure(const sca::Model& model, const std::string& implementation, const Inputs& inputs, std::size_t cycles,
             bool flush, std::size_t passes, std::vector<unsigned char>& flush_buffer) {
   sca::PipelineOptions options;
@@ -184,10 +183,7 @@ int main(int argc, char** argv) {
   inputs.period = ctx.model.params.cycle_period;
   if (workload == "standard") {
     inputs.configurations = &ctx.configurations;
-    std::mt19937 rng(250);  // cycle_bench's velocities
-    std::normal_distribution<double> speed(0.0, 0.3);
-    for (std::size_t c = 0; c < ctx.configurations.size(); ++c)
-      inputs.velocities.push_back(Eigen::VectorXd::NullaryExpr(ctx.model.dof(), [&] { return speed(rng); }));
+    inputs.velocities = sca::bench::workloadVelocities(ctx);  // cycle_bench's
   }
   std::vector<unsigned char> flush_buffer(std::max<std::size_t>(flush_bytes, 64));
   // One trajectory period in cycles, for the minimum-of-passes run.

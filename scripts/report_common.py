@@ -47,7 +47,7 @@ def load_json(path):
 
 def write_markdown(args, lines):
     """Writes lines to args.md, then the machine the run ended on and the command that made it."""
-    flags = f", flags {args.flags}" if getattr(args, "flags", "") else ""
+    flags = f", flags {args.flags}" if args.flags else ""
     lines = lines + [f"Machine: {cpu_model()}, {os.cpu_count()} cores, {platform.system()} {platform.release()}; "
                      f"compiler {compiler()}{flags}; load average "
                      f"{', '.join(f'{x:.2f}' for x in os.getloadavg())} at the end of the run."]

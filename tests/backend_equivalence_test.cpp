@@ -325,14 +325,19 @@ class TableWriter : public ::testing::Environment {
         for (int k = 0; k < 2; ++k) {
           const ClassStats& c = k == 0 ? s.sep : s.pen;
           const char* cls = k == 0 ? "separated" : "penetrating";
+          // The class's bound; by_volume_overlap: the volumes' diameters where they overlap.
+          char tol_json[128];
+          if (t.by_volume_overlap && k == 1)
+            std::snprintf(tol_json, sizeof tol_json, "\"sum of the bounding diameters\"");
+          else if (t.by_volume_overlap)
+            std::snprintf(tol_json, sizeof tol_json,
+                          "%.1e, \"tolerance_where_volumes_overlap\": \"sum of the bounding diameters\"", t.separated_m);
+          else
+            std::snprintf(tol_json, sizeof tol_json, "%.1e", k == 0 ? t.separated_m : t.penetrating_m);
           std::snprintf(buf, sizeof buf,
                         "        \"%s\": {\"pairs\": %zu, \"max_abs_dd_m\": %.3e, \"overestimates\": %zu, "
                         "\"max_overestimate_m\": %.3e, \"max_underestimate_m\": %.3e, \"tolerance_m\": %s}%s\n",
-                        cls, c.pairs, c.max_abs, c.over, c.max_over, c.max_under,
-                        t.by_volume_overlap && k == 1 ? "\"sum of the bounding diameters\""
-                        : t.by_volume_overlap ? (std::to_string(t.separated_m) + ", \"tolerance_where_volumes_overlap\": \"sum of the bounding diameters\"").c_str()
-                                               : std::to_string(k == 0 ? t.separated_m : t.penetrating_m).c_str(),
-                        k == 0 ? "," : "}");
+                        cls, c.pairs, c.max_abs, c.over, c.max_over, c.max_under, tol_json, k == 0 ? "," : "}");
           js += buf;
           char tol_cell[64];  // by_volume_overlap: separated cores whose volumes overlap take the penetrating bound
           if (t.by_volume_overlap)

@@ -134,33 +134,25 @@ Comparison compare(const Model& model, const CycleOutput& r, const CycleOutput& 
   bool geometry_close = false;
   auto check = [&](const std::string& quantity, double ref, double opt, const double* same_geometry = nullptr) {
     const double e = rel(ref, opt);
-    double& w = worst()[tag + " " + quantity];
+    const double e_g = same_geometry != nullptr ? rel(*same_geometry, opt) : std::numeric_limits<double>::infinity();
     if (same_geometry != nullptr) {  // the pipelines alone (o vs g), reported for every check
       double& w_g = worst()[tag + " " + quantity + " on the same geometry"];
-      w_g = std::max(w_g, rel(*same_geometry, opt));
+      w_g = std::max(w_g, e_g);
     }
-    if (e <= kRelTol && std::isfinite(opt)) {
-      w = std::max(w, e);
-      return;
+    const bool ok = e <= kRelTol && std::isfinite(opt);
+    // A difference of the contact geometry, not of the pipelines (see above).
+    const bool excused = !ok && geometry_close && e_g <= kRelTol && std::isfinite(opt);
+    double& w = worst()[tag + " " + quantity];
+    w = std::max(w, excused ? e_g : e);
+    if (excused) {
+      double& w_end = worst()[tag + " " + quantity + " end to end, excused by the geometry"];
+      w_end = std::max(w_end, e);
+      ++worst()[tag + " (count) checks excused by the geometry"];
     }
-    if (same_geometry != nullptr && geometry_close && std::isfinite(opt)) {
-      const double e_pipeline = rel(*same_geometry, opt);
-      if (e_pipeline <= kRelTol) {
-        w = std::max(w, e_pipeline);
-        double& w_end = worst()[tag + " " + quantity + " end to end, excused by the geometry"];
-        w_end = std::max(w_end, e);
-        ++worst()[tag + " (count) checks excused by the geometry"];
-        return;
-      }
-      ADD_FAILURE() << what << where() << ": " << quantity << " ref " << ref << " opt " << opt
-                    << " ref on opt's geometry " << *same_geometry;
-      ++failures;
-      w = std::max(w, e);
-      return;
-    }
-    w = std::max(w, e);
+    if (ok || excused) return;
     ++failures;
-    ADD_FAILURE() << what << where() << ": " << quantity << " ref " << ref << " opt " << opt;
+    ADD_FAILURE() << what << where() << ": " << quantity << " ref " << ref << " opt " << opt
+                  << (same_geometry != nullptr ? " ref on opt's geometry " + std::to_string(*same_geometry) : "");
   };
   EXPECT_EQ(r.n_pairs, o.n_pairs) << what;
   failures += (r.n_pairs != o.n_pairs);

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <random>
 
 #include "sca/model_io.hpp"
 #include "sca/workload.hpp"
@@ -95,6 +96,15 @@ PinToCurrentCpu::PinToCurrentCpu() {
 
 PinToCurrentCpu::~PinToCurrentCpu() {
   if (pinned_) pthread_setaffinity_np(pthread_self(), sizeof(saved_), &saved_);
+}
+
+std::vector<Eigen::VectorXd> workloadVelocities(const BenchContext& ctx) {
+  std::mt19937 rng(250);
+  std::normal_distribution<double> speed(0.0, 0.3);
+  std::vector<Eigen::VectorXd> velocities;
+  for (std::size_t c = 0; c < ctx.configurations.size(); ++c)
+    velocities.push_back(Eigen::VectorXd::NullaryExpr(ctx.model.dof(), [&] { return speed(rng); }));
+  return velocities;
 }
 
 void setCycleCounters(benchmark::State& state) {

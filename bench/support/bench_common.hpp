@@ -31,6 +31,10 @@ struct BenchContext {
 const std::vector<BenchContext>& initialize(int* argc, char** argv);
 const std::vector<BenchContext>& contexts();
 
+/// The cycle benchmarks' joint velocities, one per workload configuration: seeded normal, sigma
+/// 0.3 rad/s (cycle_bench, latency_bench --latency_workload=standard).
+std::vector<Eigen::VectorXd> workloadVelocities(const BenchContext& ctx);
+
 /// Registers `name + "/model=" + label` for every model: fn(state, context, args...).
 template <class Fn, class... Args>
 void registerPerModel(const std::string& name, Fn fn, Args... args) {
